@@ -12,6 +12,8 @@
 //! - [`summary`], statistics of a run (the report's max/min/mean and more) and violations.
 //! - [`scenario`], the TOML scenario format and the founding report's default scenario.
 //! - [`report_replica`], the report's script, mistakes included, to explain its table.
+//! - [`svg`] and [`text`], strokes (polylines the pen draws without lifting) from an SVG
+//!   file and from text in a single-stroke font.
 
 pub mod drawing;
 pub mod ik;
@@ -19,6 +21,8 @@ pub mod report_replica;
 pub mod scenario;
 pub mod simulate;
 pub mod summary;
+pub mod svg;
+pub mod text;
 pub mod timing;
 mod wall;
 
