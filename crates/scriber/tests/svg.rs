@@ -370,6 +370,22 @@ fn use_instantiates_definitions_which_alone_are_not_drawn() {
 }
 
 #[test]
+fn use_with_a_transform_is_transformed_once() {
+    // (0, 0)-(10, 0) rotated 90 degrees (y down: towards the bottom) is (0, 0)-(0, 10), then
+    // moved 10 down: (0, 10)-(0, 20). With the horizontal reference line (0, 0)-(20, 0) the
+    // box is (0, 0)-(20, 20), centre (10, 10); 0.2 m wide: 1 cm per px.
+    let document = svg(r##"<defs><path id="dash" d="M 0 0 L 10 0" stroke="black"/></defs>
+           <line x1="0" y1="0" x2="20" y2="0" stroke="black"/>
+           <use href="#dash" transform="translate(0 10) rotate(90)"/>"##);
+    let result = strokes(&document, &width(0.2, [0.0, 0.0]));
+    assert_eq!(result.len(), 2);
+    let expected = [[-0.1, 0.0], [-0.1, -0.1]];
+    for (&got, want) in result[1].iter().zip(expected) {
+        assert!(distance(got, want) < F32 * 0.2, "{got:?} != {want:?}");
+    }
+}
+
+#[test]
 fn every_subpath_is_a_stroke_and_paint_does_not_matter() {
     let document = svg(
         r#"<path d="M 0 0 L 10 0 L 10 10 Z M 20 0 L 30 0 m 0 5 l 0 5" fill="blue"/>

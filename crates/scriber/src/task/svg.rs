@@ -147,7 +147,7 @@ pub fn svg_strokes_from_str(svg: &str, source_name: &str, options: &SvgOptions) 
         .map_err(|e| fail(format!("not a usable SVG: {e}")))?;
 
     let mut subpaths = Vec::new();
-    collect_subpaths(tree.root(), &mut subpaths);
+    collect_subpaths(tree.root(), kurbo::Affine::IDENTITY, &mut subpaths);
     let Some(bounds) = bounding_box(&subpaths) else {
         return Err(fail(
             "no drawable geometry: no visible path, line or shape (SVG text and images are not drawn)".into(),
@@ -332,20 +332,21 @@ impl StepPiece {
 }
 
 /// Every subpath of every visible path under `group`, in document order, transformed to the
-/// SVG canvas.
-fn collect_subpaths(group: &usvg::Group, subpaths: &mut Vec<Subpath>) {
+/// SVG canvas by `transform` (the transforms of the groups above `group`).
+///
+/// The transform is composed from each group's own transform rather than read from usvg's
+/// `abs_transform`, which usvg 0.45 gets wrong for a `<use>` with a `transform` (it applies
+/// that transform twice; usvg's renderer does not use `abs_transform`).
+fn collect_subpaths(group: &usvg::Group, transform: kurbo::Affine, subpaths: &mut Vec<Subpath>) {
+    let own = group.transform();
+    let transform =
+        transform * kurbo::Affine::new([own.sx, own.ky, own.kx, own.sy, own.tx, own.ty].map(f64::from));
     for node in group.children() {
         match node {
-            usvg::Node::Group(group) => collect_subpaths(group, subpaths),
+            usvg::Node::Group(child) => collect_subpaths(child, transform, subpaths),
             usvg::Node::Path(path) if path.is_visible() => {
-                let transform = path.abs_transform();
-                let map = |p: usvg::tiny_skia_path::Point| {
-                    let (x, y) = (f64::from(p.x), f64::from(p.y));
-                    kurbo::Point::new(
-                        f64::from(transform.sx) * x + f64::from(transform.kx) * y + f64::from(transform.tx),
-                        f64::from(transform.ky) * x + f64::from(transform.sy) * y + f64::from(transform.ty),
-                    )
-                };
+                let map =
+                    |p: usvg::tiny_skia_path::Point| transform * kurbo::Point::new(p.x.into(), p.y.into());
                 let mut current: Option<Subpath> = None;
                 let mut at = kurbo::Point::ZERO;
                 for segment in path.data().segments() {
