@@ -208,10 +208,6 @@ pub fn svg_strokes_from_str(svg: &str, source_name: &str, options: &SvgOptions) 
                 }
             }
         }
-        if subpath.closed && stroke.len() > 1 {
-            // Exactly back to the start, whatever rounding did.
-            *stroke.last_mut().expect("a stroke has points") = stroke[0];
-        }
         if stroke.len() > 1 {
             strokes.push(stroke);
         }
@@ -241,9 +237,7 @@ fn check_options(options: &SvgOptions) -> Result<Target, String> {
         (Some(width), None) => Ok(Target::Width(positive("width", width)?)),
         (None, Some(height)) => Ok(Target::Height(positive("height", height)?)),
         (Some(_), Some(_)) => Err(
-            "give exactly one of `width` and `height`, not both (the drawing keeps its \
-                                   proportions)"
-                .into(),
+            "give exactly one of `width` and `height`, not both: the drawing keeps its proportions".into(),
         ),
         (None, None) => Err("give its size: `width` or `height` in m".into()),
     }
@@ -285,8 +279,9 @@ impl Piece {
 #[derive(Debug, Clone)]
 struct Subpath {
     start: kurbo::Point,
+    /// A closed subpath's last piece ends exactly at `start` (a closing line is added when
+    /// it does not), so its stroke ends on its first point.
     pieces: Vec<StepPiece>,
-    closed: bool,
 }
 
 /// A piece with the point it starts from, so its curve is complete.
@@ -357,7 +352,6 @@ fn collect_subpaths(group: &usvg::Group, transform: kurbo::Affine, subpaths: &mu
                             current = Some(Subpath {
                                 start: at,
                                 pieces: Vec::new(),
-                                closed: false,
                             });
                             continue;
                         }
@@ -372,7 +366,6 @@ fn collect_subpaths(group: &usvg::Group, transform: kurbo::Affine, subpaths: &mu
                                         piece: Piece::Line(subpath.start),
                                     });
                                 }
-                                subpath.closed = true;
                                 at = subpath.start;
                             }
                             continue;
@@ -382,7 +375,6 @@ fn collect_subpaths(group: &usvg::Group, transform: kurbo::Affine, subpaths: &mu
                     let subpath = current.get_or_insert_with(|| Subpath {
                         start: at,
                         pieces: Vec::new(),
-                        closed: false,
                     });
                     subpath.pieces.push(StepPiece { from: at, piece });
                     at = piece.end();
