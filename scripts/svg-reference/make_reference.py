@@ -11,7 +11,7 @@ The output JSON (one file per drawing, in crates/scriber/tests/data/svg/) is wha
 crates/scriber/tests/svg_reference.rs compares scriber's strokes with, so tests need no
 Python. Regenerate with:
 
-    python3 -m venv /tmp/venv && /tmp/venv/bin/pip install svgelements==1.9.6
+    python3 -m venv /tmp/venv && /tmp/venv/bin/pip install -r scripts/svg-reference/requirements.txt
     /tmp/venv/bin/python scripts/svg-reference/make_reference.py
 """
 

@@ -408,6 +408,24 @@ fn every_subpath_is_a_stroke_and_paint_does_not_matter() {
     assert!((y1 - y0 - 0.2).abs() < 1e-12, "only y 0..20 px is drawn");
 }
 
+#[test]
+fn markers_are_drawn_and_geometry_outside_the_view_box_is_not_clipped() {
+    // An arrowhead marker at the end of a line, and a line beyond the 200 x 200 viewport.
+    let document = svg(
+        r##"<defs><marker id="head" markerWidth="10" markerHeight="10" refX="0" refY="5" orient="auto" markerUnits="userSpaceOnUse">
+             <path d="M 0 0 L 10 5 L 0 10" fill="none" stroke="black"/></marker></defs>
+           <line x1="0" y1="100" x2="100" y2="100" stroke="black" marker-end="url(#head)"/>
+           <line x1="0" y1="300" x2="100" y2="300" stroke="black"/>"##,
+    );
+    let result = strokes(&document, &width(0.11, [0.0, 0.0]));
+    assert_eq!(result.len(), 3, "{result:?}");
+    // The head spans x = 100..110 px around y = 100, drawn after its line: box 0..110 wide.
+    let head = &result[1];
+    assert_eq!(head.len(), 3);
+    let [x0, _, x1, _] = bounds(std::slice::from_ref(head));
+    assert!((x0 - 0.045).abs() < 1e-9 && (x1 - 0.055).abs() < 1e-9, "{head:?}");
+}
+
 fn error(document: &str, options: &SvgOptions) -> String {
     match svg_strokes_from_str(document, "bad.svg", options) {
         Err(error @ Error::Parse { .. }) => {

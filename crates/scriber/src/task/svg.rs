@@ -13,7 +13,8 @@
 //!   effect on the geometry: a filled shape is drawn as its outline, stroke widths and colours
 //!   are ignored. What the SVG does not show is not drawn: elements with `visibility="hidden"`,
 //!   `display="none"`, or neither fill nor stroke, and whatever sits in `<defs>` without being
-//!   used. Raster images, clip paths and masks are ignored (clipping is not applied).
+//!   used. Markers (arrowheads) are drawn like any path. Raster images, clip paths and masks
+//!   are ignored: nothing is clipped, not even geometry outside the `viewBox`.
 //! - SVG `<text>` is **refused** with an error rather than silently dropped: convert text to
 //!   paths in the editor (Inkscape: *Path > Object to Path*), or use a `text` shape
 //!   ([`super::text`]).
