@@ -73,7 +73,8 @@ pub struct DrawArgs {
     /// Output folder for trajectory.csv, summary.json and the plots.
     #[arg(long, default_value = "scriber-out")]
     pub out: PathBuf,
-    /// Exit with status 1 when a joint limit, a rated torque or reachability is violated.
+    /// Exit with status 1 when a joint limit, a speed limit, a rated torque, tracking,
+    /// reachability or the wall (a link through it) is violated.
     #[arg(long)]
     pub strict: bool,
     /// Skip the PNG and SVG plots.
@@ -85,4 +86,12 @@ pub struct DrawArgs {
     /// Print nothing but warnings and errors.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Write every Nth sample to trajectory.csv (and always the last); the summary still
+    /// uses every sample.
+    #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub csv_every: u64,
+    /// Write no trajectory.csv (an old one in the output folder is removed, so it cannot
+    /// pass for this run's).
+    #[arg(long, conflicts_with = "csv_every")]
+    pub no_csv: bool,
 }

@@ -6,13 +6,22 @@ use crate::plot;
 use anyhow::{Context, Result};
 use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{simulate, Dynamics, Integrator, Sample, Task};
-use scriber::task::summary::{JointStats, Summary};
+use scriber::task::summary::{JointStats, Summary, When};
+use scriber::task::verdict::Verdict;
 use scriber::JointKind;
 use serde_json::{json, Value};
 use std::io::Write;
 use std::ops::ControlFlow;
 use std::process::ExitCode;
 use std::time::Instant;
+
+/// Above this estimated size of trajectory.csv, bytes, a run says so before it starts.
+const CSV_WARN_BYTES: f64 = 1e9;
+
+/// Bytes a CSV field takes on average, comma included: shortest round-trip floats are up
+/// to 24 characters, most 17 to 20; a 10^6-sample UR run with 54 columns wrote 0.93 GB,
+/// 17.2 bytes a field.
+const CSV_BYTES_PER_FIELD: f64 = 18.0;
 
 /// How many plot buckets to keep; each keeps its minimum and maximum, so peaks survive.
 const PLOT_BUCKETS: usize = 4000;
@@ -180,9 +189,92 @@ fn integrator_name(integrator: &Integrator) -> &'static str {
     }
 }
 
+fn when_json(at: &When) -> Value {
+    json!({ "time_s": at.time, "segment": at.segment, "stroke": at.stroke })
+}
+
+/// A JSON number, or `null` for an infinity (JSON has none), with a word for what it means.
+fn force_json(force: f64) -> Value {
+    if force.is_finite() {
+        json!(force)
+    } else {
+        Value::Null
+    }
+}
+
+/// The `verdict` object of summary.json.
+fn verdict_json(summary: &Summary) -> Value {
+    let verdict = Verdict::of(summary);
+    let limiting = verdict.limiting_joint.map(|j| {
+        json!({
+            "joint": j.joint, "peak": j.peak, "rated": j.rated, "share": j.share,
+            "time_s": j.at.time, "segment": j.at.segment, "stroke": j.at.stroke,
+        })
+    });
+    let mut first = serde_json::Map::new();
+    for v in &verdict.first_violations {
+        first.insert(
+            v.kind.key().to_string(),
+            json!({
+                "joint": v.joint, "time_s": v.time, "segment": v.segment, "stroke": v.stroke,
+                "value": v.value, "limit": v.limit, "samples": v.samples, "worst": v.worst,
+                "what": v.describe(),
+            }),
+        );
+    }
+    let per_joint: Vec<Value> = summary
+        .headroom
+        .iter()
+        .enumerate()
+        .map(|(i, interval)| match interval {
+            None => json!({ "joint": i + 1, "max_force_n": null, "status": "no rating or no contact force" }),
+            Some(h) => {
+                let largest = h.largest_force();
+                json!({
+                    "joint": i + 1,
+                    "max_force_n": largest.map(force_json),
+                    "min_force_n": if h.lowest > 0.0 { json!(h.lowest) } else { json!(0.0) },
+                    "status": match largest {
+                        None => "none",
+                        Some(f) if f.is_infinite() => "unbounded",
+                        Some(_) => "bounded",
+                    },
+                    "binds_at": h.highest_at.filter(|_| largest.is_some_and(f64::is_finite)).as_ref().map(when_json),
+                })
+            }
+        })
+        .collect();
+    let headroom = verdict.headroom.map(|h| {
+        json!({
+            "max_force_n": h.force.map(force_json),
+            "status": match h.force {
+                None => "none",
+                Some(f) if f.is_infinite() => "unbounded",
+                Some(_) => "bounded",
+            },
+            "joint": h.joint,
+            "binds_at": h.at.filter(|_| h.force.is_some_and(f64::is_finite)).as_ref().map(when_json),
+            "force_n": summary.force,
+        })
+    });
+    let clearance = verdict.link_clearance.map(|c| {
+        json!({ "link": c.link, "distance_m": c.distance, "time_s": c.at.time, "segment": c.at.segment, "stroke": c.at.stroke })
+    });
+    json!({
+        "feasible": verdict.feasible,
+        "limiting_joint": limiting,
+        "first_violations": first,
+        "force_headroom": headroom,
+        "force_headroom_per_joint": per_joint,
+        "link_wall_clearance": clearance,
+        "lines": verdict.lines(summary),
+    })
+}
+
 fn summary_json(scenario: &Scenario, summary: &Summary, seconds: f64) -> Value {
     let task = &scenario.task;
     json!({
+        "verdict": verdict_json(summary),
         "scenario": scenario.name,
         "robot": summary.robot,
         "samples": summary.samples,
@@ -245,6 +337,10 @@ fn print_summary(scenario: &Scenario, summary: &Summary) {
     );
     for note in &scenario.notes {
         println!("note: {note}");
+    }
+    println!();
+    for line in Verdict::of(summary).lines(summary) {
+        println!("{line}");
     }
     println!();
     println!(
@@ -310,35 +406,68 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         bar
     };
     let csv_path = args.out.join("trajectory.csv");
-    let mut summary = None;
-    write_atomic_with(&csv_path, |file| {
-        let mut writer = csv::Writer::from_writer(file);
-        writer.write_record(csv_header(task))?;
-        let mut row = csv::ByteRecord::new();
-        let mut number = ryu::Buffer::new();
-        let mut failure = None;
-        let result = simulate(task, |sample| {
-            csv_row(sample, &mut row, &mut number);
-            if let Err(e) = writer.write_byte_record(&row) {
-                failure = Some(e);
-                return ControlFlow::Break(());
-            }
-            if sample.index % 4096 == 0 {
-                progress.set_position(sample.index as u64);
-            }
-            let w = task.wall.to_wall(&sample.tcp);
-            plots.add(sample, [w[0] * 1e3, w[1] * 1e3]);
-            ControlFlow::Continue(())
-        })?;
-        if let Some(e) = failure {
-            return Err(e.into());
+    let every = args.csv_every.max(1) as usize;
+    let kept = |index: usize| index % every == 0 || index + 1 == samples;
+    let mut observe = |sample: &Sample| {
+        if sample.index % 4096 == 0 {
+            progress.set_position(sample.index as u64);
         }
-        writer.flush()?;
-        summary = Some(result);
-        Ok(())
-    })?;
+        let w = task.wall.to_wall(&sample.tcp);
+        plots.add(sample, [w[0] * 1e3, w[1] * 1e3]);
+    };
+    let summary = if args.no_csv {
+        // An old trajectory.csv would pass for this run's.
+        if csv_path.exists() {
+            std::fs::remove_file(&csv_path)
+                .with_context(|| format!("--no-csv: cannot remove the old {}", csv_path.display()))?;
+            if !args.quiet {
+                eprintln!("note: --no-csv: removed the old {}", csv_path.display());
+            }
+        }
+        simulate(task, |sample| {
+            observe(sample);
+            ControlFlow::Continue(())
+        })?
+    } else {
+        let header = csv_header(task);
+        let rows = samples.div_ceil(every) + usize::from((samples - 1) % every != 0);
+        let estimate = rows as f64 * header.len() as f64 * CSV_BYTES_PER_FIELD;
+        if estimate > CSV_WARN_BYTES {
+            eprintln!(
+                "warning: trajectory.csv will be about {:.1} GB ({rows} rows of {} columns): \
+                 keep fewer rows with --csv-every N (every Nth sample, the summary still uses all) or skip it with --no-csv",
+                estimate / 1e9,
+                header.len()
+            );
+        }
+        let mut summary = None;
+        write_atomic_with(&csv_path, |file| {
+            let mut writer = csv::Writer::from_writer(file);
+            writer.write_record(header)?;
+            let mut row = csv::ByteRecord::new();
+            let mut number = ryu::Buffer::new();
+            let mut failure = None;
+            let result = simulate(task, |sample| {
+                if kept(sample.index) {
+                    csv_row(sample, &mut row, &mut number);
+                    if let Err(e) = writer.write_byte_record(&row) {
+                        failure = Some(e);
+                        return ControlFlow::Break(());
+                    }
+                }
+                observe(sample);
+                ControlFlow::Continue(())
+            })?;
+            if let Some(e) = failure {
+                return Err(e.into());
+            }
+            writer.flush()?;
+            summary = Some(result);
+            Ok(())
+        })?;
+        summary.expect("the simulation ran")
+    };
     progress.finish_and_clear();
-    let summary = summary.expect("the simulation ran");
     let last_time = summary.duration;
     let end_mm = plots.drawn.last().copied().unwrap_or([0.0, 0.0]);
     plots.flush(last_time, end_mm);
@@ -361,8 +490,9 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     } else if !args.quiet {
         print_summary(&scenario, &summary);
         println!(
-            "wrote {} (trajectory.csv, summary.json{})",
+            "wrote {} ({}summary.json{})",
             args.out.display(),
+            if args.no_csv { "" } else { "trajectory.csv, " },
             if args.no_plots {
                 ""
             } else {

@@ -110,6 +110,10 @@ pub struct DhRobot {
     /// Optional tool at the last link.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tool: Option<DhTool>,
+    /// Radius of each link's capsule for the wall clearance check, m, one a joint (see
+    /// [`Model::link_radii`]); missing: the default radius.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub link_radii: Option<Vec<f64>>,
 }
 
 impl DhJoint {
@@ -216,13 +220,16 @@ impl DhRobot {
             let tool_body = in_tool.transformed(&joint_from_tcp);
             bodies[n - 1] = bodies[n - 1].combined(&tool_body);
         }
-        let model = Model::new(
+        let mut model = Model::new(
             self.name.clone(),
             joints,
             bodies,
             joint_from_tcp,
             Vec3::from(self.gravity),
         )?;
+        if let Some(radii) = &self.link_radii {
+            model = model.with_link_radii(radii, "link_radii")?;
+        }
         Ok(model.with_description(self.clone()))
     }
 }

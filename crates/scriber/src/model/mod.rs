@@ -175,6 +175,8 @@ pub struct Model {
     tcp_rotation: FixedRotation,
     /// `bodies[i].inertia`, split.
     split_inertias: Vec<SplitInertia>,
+    /// Capsule radius of each link for the wall clearance check, m (`None`: the default).
+    link_radii: Vec<Option<f64>>,
 }
 
 impl Model {
@@ -280,6 +282,7 @@ impl Model {
             .collect();
         let tcp_rotation = FixedRotation::of(&joint_from_tcp);
         let split_inertias = bodies.iter().map(|b| SplitInertia::of(&b.inertia)).collect();
+        let n_joints = joints.len();
         Ok(Model {
             name: name.into(),
             joints,
@@ -291,7 +294,32 @@ impl Model {
             parent_rotations,
             tcp_rotation,
             split_inertias,
+            link_radii: vec![None; n_joints],
         })
+    }
+
+    /// Sets the capsule radius of every link (one a joint, m) used by the wall clearance
+    /// check ([`crate::task::clearance`]); `field` names the values in errors.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] for the wrong count, [`Error::InvalidModel`] for a radius that is
+    /// not a finite number >= 0.
+    pub fn with_link_radii(mut self, radii: &[f64], field: &str) -> Result<Model> {
+        self.check_dimension(field, radii)?;
+        if let Some(bad) = radii.iter().find(|r| !(r.is_finite() && **r >= 0.0)) {
+            return Err(Error::InvalidModel {
+                field: "link_radii",
+                problem: format!("({field}) must be finite numbers >= 0 (m), one a joint, got {bad}"),
+            });
+        }
+        self.link_radii = radii.iter().map(|&r| Some(r)).collect();
+        Ok(self)
+    }
+
+    /// Capsule radius of each link given by the robot file or scenario, m (`None`: the
+    /// clearance check's default).
+    pub fn link_radii(&self) -> &[Option<f64>] {
+        &self.link_radii
     }
 
     /// Attaches the DH description this model was compiled from (for display and export).

@@ -4,6 +4,8 @@
 //! name = "my-arm"
 //! convention = "standard"            # or "modified"
 //! gravity = [0.0, 0.0, -9.81]        # optional, m/s^2, base frame
+//! link_radii = [0.06, 0.05, 0.04, 0.04, 0.04, 0.04]   # optional, m, one a joint: capsule
+//!                                    # radii for the wall clearance check (default 0.04)
 //! [[joints]]
 //! kind = "revolute"                  # or "prismatic"
 //! a = 0.0                            # m

@@ -10,16 +10,22 @@
 //!   torques with the wall's reaction (quasi-static or full dynamics), streamed sample by
 //!   sample.
 //! - [`summary`], statistics of a run (the report's max/min/mean and more) and violations.
+//! - [`verdict`], what a person acts on: feasible or not, the limiting joint, the first
+//!   violation of each kind, the force headroom; [`clearance`], the links' capsules against
+//!   the wall; [`reach`], the early out-of-reach check.
 //! - [`scenario`], the TOML scenario format and the founding report's default scenario.
 //! - [`report_replica`], the report's script, mistakes included, to explain its table.
 
+pub mod clearance;
 pub mod drawing;
 pub mod ik;
+pub mod reach;
 pub mod report_replica;
 pub mod scenario;
 pub mod simulate;
 pub mod summary;
 pub mod timing;
+pub mod verdict;
 mod wall;
 
 pub use wall::Wall;

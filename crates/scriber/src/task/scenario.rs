@@ -14,6 +14,9 @@
 //! # point = [x, y, z]                # default: the pen tip at the start joints
 //! normal = [1.0, 0.0, 0.0]           # out of the wall, towards the pen
 //! up = [0.0, 0.0, 1.0]
+//! # link_radii = [0.06, 0.05, 0.04, 0.04, 0.04, 0.04]   # m, one a joint: the links'
+//! #                                  # capsules for the wall clearance check (default: the
+//! #                                  # robot file's link_radii, else 0.04 m each)
 //!
 //! [drawing]
 //! origin = [0.0, 0.0]                # m, wall coordinates of the drawing's origin
@@ -95,6 +98,7 @@ struct WallFile {
     point: Option<[f64; 3]>,
     normal: Option<[f64; 3]>,
     up: Option<[f64; 3]>,
+    link_radii: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -403,7 +407,10 @@ fn shape(file: ShapeFile) -> Shape {
 }
 
 fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenario> {
-    let model = load_robot(file.robot.as_deref().unwrap_or("ur3-report"), base)?;
+    let mut model = load_robot(file.robot.as_deref().unwrap_or("ur3-report"), base)?;
+    if let Some(radii) = &file.wall.link_radii {
+        model = model.with_link_radii(radii, "wall.link_radii")?;
+    }
     let mut notes = Vec::new();
     let dynamics = match file.dynamics.as_deref().unwrap_or("quasi-static") {
         "quasi-static" => Dynamics::QuasiStatic,
@@ -491,6 +498,8 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
             .point
             .ok_or_else(|| invalid("wall.point", "is needed with start.on_wall = true"))?;
         let wall = Wall::new(Vec3::from(point), normal, up)?;
+        // Before the inverse kinematics, whose failure would say less.
+        super::reach::check_reach(&model, &wall, &path)?;
         let guess = match (&file.start.guess, &file.start.guess_deg) {
             (Some(g), None) => {
                 model.check_dimension("start.guess", g)?;

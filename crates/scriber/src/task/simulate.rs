@@ -21,7 +21,7 @@
 
 use super::drawing::Path;
 use super::ik::{orientation_error, DampedSolve, SolveScratch};
-use super::summary::{Summary, ViolationKind};
+use super::summary::{LinkClearance, Peak, Summary, ViolationKind, When};
 use super::timing::{PathState, Schedule};
 use super::Wall;
 use crate::algorithm::{self, gravity_from_kinematics, jacobian_from_kinematics, joint_placements};
@@ -248,6 +248,7 @@ where
     let model = &task.model;
     let n = model.dof();
     model.check_dimension("start", &task.start)?;
+    super::reach::check_reach(model, &task.wall, &task.path)?;
     let mut s = Scratch {
         data: Data::new(model),
         probe: Data::new(model),
@@ -352,7 +353,7 @@ where
             sigma_min: info.sigma_min,
             rank: info.rank,
         };
-        record(task, &mut summary, &sample);
+        record(task, &mut summary, &sample, &s.data);
         first_tcp.get_or_insert(tcp.translation);
         last_tcp = tcp.translation;
         if sink(&sample).is_break() {
@@ -401,8 +402,21 @@ where
     Ok(summary)
 }
 
-fn record(task: &Task, summary: &mut Summary, sample: &Sample) {
+/// The stroke a sample belongs to (a drawing is one stroke until pen-up moves exist).
+fn stroke_of(_sample: &Sample) -> usize {
+    1
+}
+
+/// Adds one sample to the summary; `data` holds the sample's joint frames.
+fn record(task: &Task, summary: &mut Summary, sample: &Sample, data: &Data) {
     let model = &task.model;
+    let when = When {
+        time: sample.time,
+        segment: sample.segment,
+        stroke: stroke_of(sample),
+    };
+    summary.stroke_now = when.stroke;
+    record_verdict(task, summary, sample, data, when);
     summary.samples += 1;
     summary.torque.add(sample.tau);
     summary.gravity.add(sample.tau_gravity);
@@ -465,7 +479,63 @@ fn record(task: &Task, summary: &mut Summary, sample: &Sample) {
     }
 }
 
+/// The verdict's running parts: torque peaks, force headroom, link clearance, reach.
+fn record_verdict(task: &Task, summary: &mut Summary, sample: &Sample, data: &Data, when: When) {
+    for (peak, &tau) in summary.torque_peaks.iter_mut().zip(sample.tau) {
+        if tau.abs() > peak.value.abs() || summary.samples == 0 {
+            *peak = Peak { value: tau, at: when };
+        }
+    }
+    // tau = (tau - contact) + f * (contact / f): exact in f, see `verdict`'s module docs.
+    let force = task.contact.force;
+    if force > 0.0 {
+        let ratings = task.model.joints().iter().map(|j| j.max_torque);
+        for (i, (interval, rated)) in summary.headroom.iter_mut().zip(ratings).enumerate() {
+            if let (Some(interval), Some(rated)) = (interval, rated) {
+                let per_newton = sample.tau_contact[i] / force;
+                interval.add(sample.tau[i] - sample.tau_contact[i], per_newton, rated, when);
+            }
+        }
+    }
+    if let Some((link, distance)) =
+        super::clearance::closest_link(&task.model, &data.base_from_joint, &task.wall)
+    {
+        if summary.link_clearance.is_none_or(|c| distance < c.distance) {
+            summary.link_clearance = Some(LinkClearance {
+                link,
+                distance,
+                at: when,
+            });
+        }
+        if distance < 0.0 {
+            summary.record(
+                ViolationKind::WallCrossing,
+                link,
+                when.time,
+                when.segment,
+                distance,
+                0.0,
+            );
+        }
+    }
+    // Off the path because the arm cannot get there: stretched out or singular.
+    if sample.tracking_error > task.tracking_tolerance && sample.sigma_min < task.solve.singular_threshold {
+        summary.record(
+            ViolationKind::Reach,
+            0,
+            when.time,
+            when.segment,
+            sample.tracking_error,
+            task.tracking_tolerance,
+        );
+    }
+}
+
 fn finish(task: &Task, summary: &mut Summary) {
+    summary.force = task.contact.force;
+    if task.contact.force <= 0.0 {
+        summary.headroom.iter_mut().for_each(|h| *h = None);
+    }
     let threshold = task.solve.singular_threshold;
     if summary.singular_samples > 0 {
         summary.warnings.push(format!(

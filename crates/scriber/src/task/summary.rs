@@ -13,6 +13,12 @@ pub enum ViolationKind {
     RatedTorque,
     /// The pen is farther from the ideal path than the tracking tolerance.
     Tracking,
+    /// The path is not followed because the arm cannot get there: stretched out or at a
+    /// singularity (tracking error beyond the tolerance while the Jacobian is singular).
+    Reach,
+    /// A link's capsule reaches through the wall plane ([`crate::task::clearance`]); `joint`
+    /// holds the link number.
+    WallCrossing,
 }
 
 impl ViolationKind {
@@ -23,8 +29,127 @@ impl ViolationKind {
             ViolationKind::VelocityLimit => "velocity limit",
             ViolationKind::RatedTorque => "rated torque",
             ViolationKind::Tracking => "path not followed",
+            ViolationKind::Reach => "out of reach",
+            ViolationKind::WallCrossing => "link through the wall",
         }
     }
+
+    /// A stable machine name (`summary.json`'s verdict keys).
+    pub fn key(self) -> &'static str {
+        match self {
+            ViolationKind::PositionLimit => "joint_limit",
+            ViolationKind::VelocityLimit => "speed",
+            ViolationKind::RatedTorque => "rating",
+            ViolationKind::Tracking => "tracking",
+            ViolationKind::Reach => "reach",
+            ViolationKind::WallCrossing => "wall_crossing",
+        }
+    }
+
+    /// Every kind, in the order the verdict lists them.
+    pub const ALL: [ViolationKind; 6] = [
+        ViolationKind::PositionLimit,
+        ViolationKind::VelocityLimit,
+        ViolationKind::RatedTorque,
+        ViolationKind::Tracking,
+        ViolationKind::Reach,
+        ViolationKind::WallCrossing,
+    ];
+}
+
+/// Where in a run a sample lies.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct When {
+    /// Time, s.
+    pub time: f64,
+    /// 1-based segment.
+    pub segment: usize,
+    /// 1-based stroke (a drawing is one stroke until pen-up moves exist).
+    pub stroke: usize,
+}
+
+/// The largest magnitude of a joint's torque and when it happened.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Peak {
+    /// The torque at the peak, signed, N m (N).
+    pub value: f64,
+    /// When.
+    pub at: When,
+}
+
+/// The pressing forces at which one joint stays within its rating at every sample so far:
+/// the interval `[lowest, highest]`, N, with the samples that set its ends (see
+/// [`crate::task::verdict`] for the formula). `lowest > highest` means no force works.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadroomInterval {
+    /// The smallest admissible force, N (`-inf`: no lower bound).
+    pub lowest: f64,
+    /// The largest admissible force, N (`+inf`: unbounded).
+    pub highest: f64,
+    /// The sample that set `lowest`.
+    pub lowest_at: Option<When>,
+    /// The sample that set `highest`.
+    pub highest_at: Option<When>,
+}
+
+/// A contact torque per newton (a lever arm, m) this small is round-off of a zero: the
+/// rounding error of `J^T u` is about `1e-16` times the arm's size (~1 m), and no physical
+/// lever arm is a picometre.
+pub const PER_NEWTON_ZERO: f64 = 1e-12;
+
+impl HeadroomInterval {
+    /// Every force admissible.
+    pub fn unbounded() -> Self {
+        HeadroomInterval {
+            lowest: f64::NEG_INFINITY,
+            highest: f64::INFINITY,
+            lowest_at: None,
+            highest_at: None,
+        }
+    }
+
+    /// Intersects with the forces `f` that keep `|other + f per_newton| <= rated` at one
+    /// sample (`other`: the torque without the contact part; `per_newton`: the contact
+    /// torque per newton of pressing force, zero below [`PER_NEWTON_ZERO`]).
+    pub fn add(&mut self, other: f64, per_newton: f64, rated: f64, at: When) {
+        if per_newton.abs() <= PER_NEWTON_ZERO {
+            if other.abs() > rated {
+                // No force helps: empty at this sample.
+                if self.highest > f64::NEG_INFINITY {
+                    self.highest = f64::NEG_INFINITY;
+                    self.highest_at = Some(at);
+                }
+            }
+            return;
+        }
+        let (a, b) = ((-rated - other) / per_newton, (rated - other) / per_newton);
+        let (low, high) = if per_newton > 0.0 { (a, b) } else { (b, a) };
+        if high < self.highest {
+            self.highest = high;
+            self.highest_at = Some(at);
+        }
+        if low > self.lowest {
+            self.lowest = low;
+            self.lowest_at = Some(at);
+        }
+    }
+
+    /// The largest force `>= 0` in the interval, N: `None` if there is none, `+inf` if
+    /// unbounded.
+    pub fn largest_force(&self) -> Option<f64> {
+        (self.highest >= self.lowest.max(0.0)).then_some(self.highest)
+    }
+}
+
+/// The closest approach of a link's capsule to the wall plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkClearance {
+    /// 1-based link ([`crate::task::clearance`]).
+    pub link: usize,
+    /// Signed clearance, m: negative when the capsule reaches through the wall.
+    pub distance: f64,
+    /// When.
+    pub at: When,
 }
 
 /// The first sample that broke a limit, and how often it was broken.
@@ -46,22 +171,27 @@ pub struct Violation {
     pub samples: usize,
     /// The worst value over the run.
     pub worst: f64,
+    /// 1-based stroke of the first violation.
+    pub stroke: usize,
 }
 
 impl Violation {
     /// A one-line human description.
     pub fn describe(&self) -> String {
-        let who = if self.joint == 0 {
+        let who = if self.kind == ViolationKind::WallCrossing {
+            format!("link {}", self.joint)
+        } else if self.joint == 0 {
             "pen".to_string()
         } else {
             format!("joint {}", self.joint)
         };
         format!(
-            "{}: {} first at t = {:.3} s (segment {}): {:.6} beyond {:.6}; {} samples, worst {:.6}",
+            "{}: {} first at t = {:.3} s (segment {}, stroke {}): {:.6} beyond {:.6}; {} samples, worst {:.6}",
             self.kind.label(),
             who,
             self.time,
             self.segment,
+            self.stroke,
             self.value,
             self.limit,
             self.samples,
@@ -185,6 +315,18 @@ pub struct Summary {
     pub violations: Vec<Violation>,
     /// Warnings for the user, in plain words.
     pub warnings: Vec<String>,
+    /// The largest `|tau|` of each joint and when it happened.
+    pub torque_peaks: Vec<Peak>,
+    /// Per joint, the pressing forces that keep it within its rating along the whole run
+    /// (`None` for a joint without a rating, or for all joints when the run presses with
+    /// 0 N, which leaves the contact direction's torque unknown).
+    pub headroom: Vec<Option<HeadroomInterval>>,
+    /// The pressing force of the run, N (what the headroom is relative to).
+    pub force: f64,
+    /// The closest any link (the pen's excepted) came to the wall.
+    pub link_clearance: Option<LinkClearance>,
+    /// The stroke [`Summary::record`] files violations under; set before each sample.
+    pub(crate) stroke_now: usize,
 }
 
 impl Summary {
@@ -216,7 +358,38 @@ impl Summary {
             min_manipulability: f64::INFINITY,
             violations: Vec::new(),
             warnings: Vec::new(),
+            torque_peaks: vec![Peak::default(); n],
+            headroom: model
+                .rated_torques()
+                .iter()
+                .map(|r| r.map(|_| HeadroomInterval::unbounded()))
+                .collect(),
+            force: 0.0,
+            link_clearance: None,
+            stroke_now: 1,
         }
+    }
+
+    /// The largest pressing force at which every rated joint stays within its rating along
+    /// the whole run, the joint that binds there and when: `None` when no joint has a
+    /// rating or the run pressed with 0 N; `Some((f, joint, at))` with `f = +inf` when the
+    /// force never binds and `f = None` when no force >= 0 works (the rating is broken by
+    /// gravity or motion alone).
+    pub fn force_headroom(&self) -> Option<(Option<f64>, usize, Option<When>)> {
+        let mut best: Option<(Option<f64>, usize, Option<When>)> = None;
+        for (i, interval) in self.headroom.iter().enumerate() {
+            let Some(interval) = interval else { continue };
+            let force = interval.largest_force();
+            let at = match force {
+                Some(_) => interval.highest_at,
+                None => interval.highest_at.or(interval.lowest_at),
+            };
+            let rank = |f: Option<f64>| f.unwrap_or(f64::NEG_INFINITY);
+            if best.is_none_or(|(f, _, _)| rank(force) < rank(f)) {
+                best = Some((force, i + 1, at));
+            }
+        }
+        best
     }
 
     /// Margin to the rated torque a joint: `rated - peak |tau|`, N m (negative: exceeded).
@@ -270,6 +443,7 @@ impl Summary {
             limit,
             samples: 1,
             worst: value,
+            stroke: self.stroke_now,
         });
     }
 }

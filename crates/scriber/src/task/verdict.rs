@@ -1,0 +1,187 @@
+//! The verdict of a run, what a person acts on: can the arm do it, what limits it, what
+//! broke first, how hard could it press, and how close the arm came to the wall.
+//!
+//! **Force headroom.** The motion does not depend on the pressing force `f` (the rates
+//! come from the kinematics alone), and the wall's wrench is `f (n - mu t)`: the pen pushed
+//! back along the normal `n` and dragged against the travel `t`. So every joint torque is
+//! affine in `f`: `tau_j = a_j + f b_j`, with `b_j` the contact torque per newton
+//! (`-J^T (n - mu t)`, friction included) and `a_j` the rest (gravity, and in full dynamics
+//! the inertial part, which `f` does not touch either). Joint `j` keeps its rating `R_j` at a
+//! sample for the forces with `|a_j + f b_j| <= R_j`, an interval
+//! `[(-R_j - a_j) / b_j, (R_j - a_j) / b_j]` (ends swapped for `b_j < 0`; every force or
+//! none for `b_j = 0`, such as while the pen is off the wall). Intersecting the intervals
+//! over the samples, as they stream, gives exactly the forces at which the joint stays within
+//! its rating along the whole drawing; the **headroom** of the joint is the interval's
+//! largest force `>= 0`, and the overall headroom the smallest of those, with the joint
+//! that binds and the sample where it binds. No search, no re-run: re-running at that force
+//! puts the binding joint's peak exactly on its rating.
+
+use super::summary::{LinkClearance, Summary, Violation, ViolationKind, When};
+
+/// The joint with the largest peak torque as a share of its rating.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitingJoint {
+    /// 1-based joint.
+    pub joint: usize,
+    /// Its torque at the peak, signed, N m (N).
+    pub peak: f64,
+    /// Its rating, N m (N).
+    pub rated: f64,
+    /// `|peak| / rated`.
+    pub share: f64,
+    /// When the peak happened.
+    pub at: When,
+}
+
+/// The largest pressing force within every rating.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Headroom {
+    /// The force, N: `None` when even 0 N breaks a rating and no force mends it,
+    /// `Some(inf)` when the force never binds.
+    pub force: Option<f64>,
+    /// 1-based joint that binds.
+    pub joint: usize,
+    /// The sample where it binds.
+    pub at: Option<When>,
+}
+
+/// What a person needs to act on a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Verdict {
+    /// No limit broken: no joint limit, speed, rating, tracking, reach or wall crossing.
+    pub feasible: bool,
+    /// The joint closest to (or furthest past) its rating; `None` without ratings.
+    pub limiting_joint: Option<LimitingJoint>,
+    /// The earliest violation of each kind that occurred, in [`ViolationKind::ALL`]'s order.
+    pub first_violations: Vec<Violation>,
+    /// The largest pressing force within every rating; `None` without ratings or at 0 N.
+    pub headroom: Option<Headroom>,
+    /// The closest approach of any link (the pen's excepted) to the wall.
+    pub link_clearance: Option<LinkClearance>,
+}
+
+impl Verdict {
+    /// The verdict of a finished run.
+    pub fn of(summary: &Summary) -> Verdict {
+        let limiting_joint = summary
+            .torque_peaks
+            .iter()
+            .zip(&summary.rated)
+            .enumerate()
+            .filter_map(|(i, (peak, rated))| {
+                rated.map(|rated| LimitingJoint {
+                    joint: i + 1,
+                    peak: peak.value,
+                    rated,
+                    share: peak.value.abs() / rated,
+                    at: peak.at,
+                })
+            })
+            .fold(None, |best: Option<LimitingJoint>, j| match best {
+                Some(b) if b.share >= j.share => Some(b),
+                _ => Some(j),
+            });
+        let first_violations = ViolationKind::ALL
+            .iter()
+            .filter_map(|&kind| {
+                summary
+                    .violations
+                    .iter()
+                    .filter(|v| v.kind == kind)
+                    .min_by(|a, b| a.time.total_cmp(&b.time))
+                    .cloned()
+            })
+            .collect();
+        let headroom = summary
+            .force_headroom()
+            .map(|(force, joint, at)| Headroom { force, joint, at });
+        Verdict {
+            feasible: summary.violations.is_empty(),
+            limiting_joint,
+            first_violations,
+            headroom,
+            link_clearance: summary.link_clearance,
+        }
+    }
+
+    /// The verdict in a few plain lines.
+    pub fn lines(&self, summary: &Summary) -> Vec<String> {
+        let mut lines = Vec::new();
+        lines.push(if self.feasible {
+            "verdict: FEASIBLE: no joint limit, speed, rating, tracking, reach or wall limit broken"
+                .to_string()
+        } else {
+            format!(
+                "verdict: NOT FEASIBLE: {} limit(s) broken",
+                summary.violations.len()
+            )
+        });
+        if let Some(j) = &self.limiting_joint {
+            lines.push(format!(
+                "  limiting joint: {} at {:.1}% of its rating ({:.4} of {:.1}) at t = {:.3} s, segment {}, stroke {}",
+                j.joint,
+                j.share * 100.0,
+                j.peak,
+                j.rated,
+                j.at.time,
+                j.at.segment,
+                j.at.stroke
+            ));
+        }
+        for v in &self.first_violations {
+            let who = match v.kind {
+                ViolationKind::WallCrossing => format!("link {}", v.joint),
+                _ if v.joint == 0 => "pen".to_string(),
+                _ => format!("joint {}", v.joint),
+            };
+            lines.push(format!(
+                "  first {}: {} at t = {:.3} s, segment {}, stroke {} ({:.6} vs limit {:.6})",
+                v.kind.label(),
+                who,
+                v.time,
+                v.segment,
+                v.stroke,
+                v.value,
+                v.limit
+            ));
+        }
+        match &self.headroom {
+            Some(Headroom {
+                force: Some(f),
+                joint,
+                at,
+            }) if f.is_finite() => lines.push(format!(
+                "  force headroom: up to {:.3} N pressing (now {:.3} N); joint {} binds{}",
+                f,
+                summary.force,
+                joint,
+                at.map_or(String::new(), |a| format!(" at t = {:.3} s", a.time))
+            )),
+            Some(Headroom { force: Some(_), .. }) => {
+                lines.push("  force headroom: unbounded (the pressing force loads no rated joint)".to_string())
+            }
+            Some(Headroom { force: None, joint, .. }) => lines.push(format!(
+                "  force headroom: none: joint {joint} breaks its rating at every pressing force"
+            )),
+            None if summary.force <= 0.0 && summary.rated.iter().any(Option::is_some) => lines.push(
+                "  force headroom: not computed: the run presses with 0 N, which leaves the contact torque's direction unknown"
+                    .to_string(),
+            ),
+            None => {}
+        }
+        if let Some(c) = &self.link_clearance {
+            lines.push(format!(
+                "  closest link to the wall: link {} at {:.1} mm{} (t = {:.3} s)",
+                c.link,
+                c.distance * 1e3,
+                if c.distance < 0.0 {
+                    ", THROUGH the wall"
+                } else {
+                    ""
+                },
+                c.at.time
+            ));
+        }
+        lines
+    }
+}
