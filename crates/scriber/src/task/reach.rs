@@ -159,7 +159,7 @@ mod tests {
     }
 
     /// A line on a wall 0.5 m in front of the UR3's shoulder, running out to 1.0 m sideways:
-    /// its far end is sqrt(0.5^2 + 1.0^2) = 1.1180 m from the shoulder, 0.3817 m beyond the
+    /// its far end is sqrt(0.5^2 + 1.0^2) = 1.1180 m from the shoulder, 0.3815 m beyond the
     /// 0.7365 m reach.
     #[test]
     fn a_line_running_out_of_reach_is_named_with_its_overshoot() {
@@ -176,7 +176,7 @@ mod tests {
         assert!((out.point[0].abs() - 1.0).abs() < 1e-12 && out.point[1].abs() < 1e-12);
         let message = check_reach(&model, &wall, &path).unwrap_err().to_string();
         assert!(
-            message.contains("stroke 1") && message.contains("segment 1") && message.contains("381.7 mm"),
+            message.contains("stroke 1") && message.contains("segment 1") && message.contains("381.5 mm"),
             "{message}"
         );
         // Within reach: no error.

@@ -1,0 +1,160 @@
+//! The verdict's claims checked by re-running: the force headroom is exact (re-running at it
+//! puts the binding joint's peak on its rating), the summary does not depend on the force
+//! except through the contact torques, and crossing the wall or leaving the reach is caught.
+
+use scriber::task::scenario::Scenario;
+use scriber::task::simulate::{simulate, Task};
+use scriber::task::summary::{Summary, ViolationKind};
+use scriber::task::verdict::Verdict;
+use std::ops::ControlFlow;
+use std::path::Path;
+
+fn example(name: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name);
+    Scenario::load(&path).expect("the example loads")
+}
+
+fn run(task: &Task) -> Summary {
+    simulate(task, |_| ControlFlow::Continue(())).expect("the run succeeds")
+}
+
+/// Re-running at the headroom force `f*` must put the binding joint's peak `|tau|` on its
+/// rating (the intervals are exact; the tolerance is round-off of `a + f b` over a few
+/// thousand samples, ~1e-15 relative, with margin), keep every other rated joint within its
+/// rating, and 1e-6 above `f*` the binding joint must break its rating.
+fn assert_headroom_is_exact(mut scenario: Scenario) {
+    let first = run(&scenario.task);
+    let verdict = Verdict::of(&first);
+    let headroom = verdict.headroom.expect("rated joints and a pressing force");
+    let force = headroom.force.expect("some force works");
+    assert!(force.is_finite() && force > scenario.task.contact.force, "{force}");
+    let joint = headroom.joint - 1;
+    let rated = first.rated[joint].expect("the binding joint is rated");
+
+    scenario.task.contact.force = force;
+    let at = run(&scenario.task);
+    let peak = at.torque.peak()[joint];
+    eprintln!(
+        "{}: headroom {force} N, joint {} peak/rating - 1 = {:.2e}",
+        scenario.name,
+        joint + 1,
+        peak / rated - 1.0
+    );
+    assert!(
+        (peak - rated).abs() <= 1e-9 * rated,
+        "joint {}: peak {peak} at the headroom force {force} N vs rating {rated}",
+        joint + 1
+    );
+    for (i, (p, r)) in at.torque.peak().iter().zip(&at.rated).enumerate() {
+        if let Some(r) = r {
+            assert!(*p <= r * (1.0 + 1e-9), "joint {} over its rating at f*: {p} > {r}", i + 1);
+        }
+    }
+    // Same motion: the kinematics do not depend on the force.
+    assert_eq!(at.position, first.position);
+    assert_eq!(at.max_tracking_error, first.max_tracking_error);
+    let joint_breaks = |s: &Summary| {
+        s.violations
+            .iter()
+            .any(|v| v.kind == ViolationKind::RatedTorque && v.joint == joint + 1)
+    };
+    assert!(!joint_breaks(&at) || peak > rated);
+
+    scenario.task.contact.force = force * (1.0 + 1e-6);
+    let above = run(&scenario.task);
+    assert!(
+        joint_breaks(&above),
+        "1e-6 above the headroom joint {} should break its rating",
+        joint + 1
+    );
+}
+
+/// The report: quasi-static torques, open-loop Euler, no friction.
+#[test]
+fn report_headroom_rerun_sits_on_the_rating() {
+    assert_headroom_is_exact(Scenario::report());
+}
+
+/// UR5e whiteboard: full dynamics (inertial torques that the force does not change),
+/// closed-loop rates and Coulomb friction (the wrench f (n - mu t) stays linear in f).
+#[test]
+fn whiteboard_headroom_rerun_sits_on_the_rating_with_friction_and_full_dynamics() {
+    let scenario = example("whiteboard-ur5e.toml");
+    assert!(scenario.task.contact.friction > 0.0);
+    assert_headroom_is_exact(scenario);
+}
+
+/// Joints whose contact torque is zero at every sample (report: joints 2 to 6, whose
+/// axes the wall force along base x passes through or parallels) are unbounded; joint 1,
+/// which carries the moment `f y_tip`, binds where `|y_tip|` is largest.
+#[test]
+fn report_headroom_per_joint_is_unbounded_where_the_force_has_no_lever() {
+    let summary = run(&Scenario::report().task);
+    let largest: Vec<Option<f64>> = summary
+        .headroom
+        .iter()
+        .map(|h| h.expect("every joint is rated").largest_force())
+        .collect();
+    assert!(largest[0].is_some_and(f64::is_finite), "{largest:?}");
+    // tau_1 = f y_tip exactly (no gravity on the vertical axis): f* = rating / max |y_tip|.
+    let mut max_y: f64 = 0.0;
+    simulate(&Scenario::report().task, |s| {
+        max_y = max_y.max(s.tcp.y.abs());
+        ControlFlow::Continue(())
+    })
+    .unwrap();
+    let expected = 56.0 / max_y;
+    assert!(
+        (largest[0].unwrap() - expected).abs() < 1e-9 * expected,
+        "{} vs {expected}",
+        largest[0].unwrap()
+    );
+    for (i, f) in largest.iter().enumerate().skip(1) {
+        if let Some(f) = f {
+            assert!(f.is_infinite() || *f > 1e3 * expected, "joint {}: {f}", i + 1);
+        }
+    }
+}
+
+/// A link swollen to reach through the wall is a wall-crossing violation naming it; the
+/// default radius clears the report's arm.
+#[test]
+fn a_link_reaching_through_the_wall_is_a_violation() {
+    let base = Path::new(".");
+    let plain = Scenario::from_str("", "plain.toml", base, "plain").unwrap();
+    let clear = run(&plain.task);
+    let closest = clear.link_clearance.expect("a six-joint arm has links");
+    assert!(closest.distance > 0.0, "{closest:?}");
+    assert!(!clear.violations.iter().any(|v| v.kind == ViolationKind::WallCrossing));
+    // Swell the closest link by 1 cm more than its clearance.
+    let mut radii = vec![0.04; 6];
+    radii[closest.link - 1] = 0.04 + closest.distance + 0.01;
+    let text = format!("[wall]\nlink_radii = {radii:?}\n");
+    let swollen = Scenario::from_str(&text, "swollen.toml", base, "swollen").unwrap();
+    let crossed = run(&swollen.task);
+    let c = crossed.link_clearance.unwrap();
+    assert_eq!(c.link, closest.link);
+    assert!((c.distance - (-0.01)).abs() < 1e-12, "{}", c.distance);
+    let v = Verdict::of(&crossed);
+    assert!(!v.feasible);
+    let first = &v.first_violations[0];
+    assert_eq!(first.kind, ViolationKind::WallCrossing);
+    assert_eq!(first.joint, closest.link);
+    assert!(first.describe().contains(&format!("link {}", closest.link)));
+}
+
+/// An arch far beyond the UR3-report arm fails before the simulation, naming the stroke.
+#[test]
+fn a_drawing_out_of_reach_fails_early_naming_the_stroke_and_the_overshoot() {
+    let text = "[start]\njoints_deg = [0, 0, 90, -90, 0, 0]\n[[drawing.shapes]]\nshape = \"line\"\n\
+                from = [0.0, 0.0]\nto = [2.0, 0.0]\n";
+    let err = Scenario::from_str(text, "far.toml", Path::new("."), "far")
+        .and_then(|s| run_checked(&s.task))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("out of reach") && err.contains("stroke 1"), "{err}");
+}
+
+fn run_checked(task: &Task) -> Result<Summary, scriber::Error> {
+    simulate(task, |_| ControlFlow::Continue(()))
+}
