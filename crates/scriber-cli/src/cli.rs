@@ -90,6 +90,9 @@ pub struct DrawArgs {
     /// uses every sample.
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     pub csv_every: u64,
+    /// Warn before the run when trajectory.csv would be larger than this, GB (10^9 bytes).
+    #[arg(long, value_name = "GB", default_value_t = 1.0)]
+    pub csv_warn_gb: f64,
     /// Write no trajectory.csv (an old one in the output folder is removed, so it cannot
     /// pass for this run's).
     #[arg(long, conflicts_with = "csv_every")]

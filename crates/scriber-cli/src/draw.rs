@@ -15,12 +15,9 @@ use std::ops::ControlFlow;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// Above this estimated size of trajectory.csv, bytes, a run says so before it starts.
-const CSV_WARN_BYTES: f64 = 1e9;
-
 /// Bytes a CSV field takes on average, comma included: shortest round-trip floats are up
-/// to 24 characters, most 17 to 20; a 10^6-sample UR run with 54 columns wrote 0.93 GB,
-/// 17.2 bytes a field.
+/// to 24 characters; the example scenarios write 15 to 20 bytes a field, and a
+/// 10^6-sample UR run with 54 columns wrote 0.93 GB, 17.2 bytes a field.
 const CSV_BYTES_PER_FIELD: f64 = 18.0;
 
 /// How many plot buckets to keep; each keeps its minimum and maximum, so peaks survive.
@@ -432,7 +429,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         let header = csv_header(task);
         let rows = samples.div_ceil(every) + usize::from((samples - 1) % every != 0);
         let estimate = rows as f64 * header.len() as f64 * CSV_BYTES_PER_FIELD;
-        if estimate > CSV_WARN_BYTES {
+        if estimate > args.csv_warn_gb * 1e9 {
             eprintln!(
                 "warning: trajectory.csv will be about {:.1} GB ({rows} rows of {} columns): \
                  keep fewer rows with --csv-every N (every Nth sample, the summary still uses all) or skip it with --no-csv",

@@ -1291,6 +1291,7 @@ fn planar_2r(p: &Planar) -> Model {
         gravity: [0.0, -G0, 0.0],
         joints: rows,
         tool: None,
+        link_radii: None,
     }
     .to_model()
     .unwrap()
@@ -1414,6 +1415,7 @@ fn vertical_lift(convention: Convention, alpha: f64, mass: f64) -> Model {
             [0.01, 0.02, 0.015, 0.0, 0.0, 0.0],
         )],
         tool: None,
+        link_radii: None,
     }
     .to_model()
     .unwrap()

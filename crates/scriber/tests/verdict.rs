@@ -10,7 +10,9 @@ use std::ops::ControlFlow;
 use std::path::Path;
 
 fn example(name: &str) -> Scenario {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples")
+        .join(name);
     Scenario::load(&path).expect("the example loads")
 }
 
@@ -27,7 +29,10 @@ fn assert_headroom_is_exact(mut scenario: Scenario) {
     let verdict = Verdict::of(&first);
     let headroom = verdict.headroom.expect("rated joints and a pressing force");
     let force = headroom.force.expect("some force works");
-    assert!(force.is_finite() && force > scenario.task.contact.force, "{force}");
+    assert!(
+        force.is_finite() && force > scenario.task.contact.force,
+        "{force}"
+    );
     let joint = headroom.joint - 1;
     let rated = first.rated[joint].expect("the binding joint is rated");
 
@@ -47,7 +52,11 @@ fn assert_headroom_is_exact(mut scenario: Scenario) {
     );
     for (i, (p, r)) in at.torque.peak().iter().zip(&at.rated).enumerate() {
         if let Some(r) = r {
-            assert!(*p <= r * (1.0 + 1e-9), "joint {} over its rating at f*: {p} > {r}", i + 1);
+            assert!(
+                *p <= r * (1.0 + 1e-9),
+                "joint {} over its rating at f*: {p} > {r}",
+                i + 1
+            );
         }
     }
     // Same motion: the kinematics do not depend on the force.
@@ -125,7 +134,10 @@ fn a_link_reaching_through_the_wall_is_a_violation() {
     let clear = run(&plain.task);
     let closest = clear.link_clearance.expect("a six-joint arm has links");
     assert!(closest.distance > 0.0, "{closest:?}");
-    assert!(!clear.violations.iter().any(|v| v.kind == ViolationKind::WallCrossing));
+    assert!(!clear
+        .violations
+        .iter()
+        .any(|v| v.kind == ViolationKind::WallCrossing));
     // Swell the closest link by 1 cm more than its clearance.
     let mut radii = vec![0.04; 6];
     radii[closest.link - 1] = 0.04 + closest.distance + 0.01;
@@ -157,4 +169,41 @@ fn a_drawing_out_of_reach_fails_early_naming_the_stroke_and_the_overshoot() {
 
 fn run_checked(task: &Task) -> Result<Summary, scriber::Error> {
     simulate(task, |_| ControlFlow::Continue(()))
+}
+
+/// A UR3 drawing on a table at its base's height, along base x from 0.3 m out to 0.68 m:
+/// the end is inside the (loose) reach sphere, 0.69 of 0.74 m from the shoulder, so the early
+/// check passes, but holding the pen upright the arm runs out of reach at about 0.55 m
+/// (upper arm + forearm + wrist offsets). The run reports it as an out-of-reach violation: a
+/// tracking failure at a singular Jacobian whose lost direction is a pen translation. The
+/// report's start pose is singular all along (a wrist singularity, which leaves the pen free
+/// to move), and its tracking drift is never called a reach problem.
+#[test]
+fn running_out_of_reach_during_the_run_is_a_reach_violation_and_a_wrist_singularity_is_not() {
+    let text = "robot = \"ur3\"\n[start]\non_wall = true\nguess_deg = [0, -60, 90, -120, -90, 0]\n\
+                [wall]\npoint = [0.3, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nup = [1.0, 0.0, 0.0]\n\
+                [[drawing.shapes]]\nshape = \"line\"\nfrom = [0.0, 0.0]\nto = [0.0, 0.38]\n\
+                [timing]\nspeed = 0.05\nacceleration = 0.2\nrate = 100.0\n";
+    let scenario = Scenario::from_str(text, "table.toml", Path::new("."), "table").unwrap();
+    let summary = run(&scenario.task);
+    let reach = summary
+        .violations
+        .iter()
+        .find(|v| v.kind == ViolationKind::Reach)
+        .expect("an out-of-reach violation");
+    let tracking = summary
+        .violations
+        .iter()
+        .find(|v| v.kind == ViolationKind::Tracking)
+        .expect("a tracking violation");
+    // The pen falls behind where the arm straightens: after 0.2 m of the 0.38 m line.
+    assert!(reach.time >= tracking.time && reach.time > 4.0, "{reach:?}");
+
+    let mut report = Scenario::report();
+    // Euler drifts 0.07 mm along the arch: past a 0.01 mm tolerance, at the singular wrist.
+    report.task.tracking_tolerance = 1e-5;
+    let drift = run(&report.task);
+    assert!(drift.violations.iter().any(|v| v.kind == ViolationKind::Tracking));
+    assert!(drift.min_singular_value < report.task.solve.singular_threshold);
+    assert!(!drift.violations.iter().any(|v| v.kind == ViolationKind::Reach));
 }

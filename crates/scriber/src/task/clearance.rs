@@ -7,11 +7,13 @@
 //! Link 1 starts at the first joint's origin, so the column from the base mounting up to the
 //! shoulder is link 1; the base itself, below the first joint, is not checked. The last
 //! segment, from the last joint's origin to the TCP, carries the pen, which touches the wall
-//! by design, and is not checked either.
+//! by design, and is not checked either. Link 1's base end, where the arm is bolted to its
+//! mounting, counts without its radius: an arm mounted on the surface it draws on stands on
+//! it there by design (its capsule's end cap would otherwise dip through the surface).
 //!
 //! **Clearance.** The signed distance of a segment from the wall plane is the smaller of its
 //! end points' distances (distance is affine along a segment), so a capsule's clearance is
-//! `min(d(a), d(b)) - radius`, positive on the pen's side. A negative clearance means the
+//! `min(d(a), d(b)) - radius` (link 1: `min(d(a), d(b) - radius)`), positive on the pen's side. A negative clearance means the
 //! capsule reaches through the wall plane: the arm would go through the wall.
 
 use super::Wall;
@@ -40,7 +42,12 @@ pub fn closest_link(model: &Model, base_from_joint: &[Transform], wall: &Wall) -
     for (i, pair) in base_from_joint.windows(2).enumerate() {
         let a = wall.distance(&pair[0].translation);
         let b = wall.distance(&pair[1].translation);
-        let clearance = a.min(b) - link_radius(model, i);
+        let radius = link_radius(model, i);
+        let clearance = if i == 0 {
+            a.min(b - radius)
+        } else {
+            a.min(b) - radius
+        };
         if closest.is_none_or(|(_, best)| clearance < best) {
             closest = Some((i + 1, clearance));
         }

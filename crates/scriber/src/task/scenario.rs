@@ -577,6 +577,7 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
         }
         (start, wall)
     };
+    super::reach::check_reach(&model, &wall, &path)?;
 
     // Contact and solver.
     let contact = Contact {

@@ -518,8 +518,13 @@ fn record_verdict(task: &Task, summary: &mut Summary, sample: &Sample, data: &Da
             );
         }
     }
-    // Off the path because the arm cannot get there: stretched out or singular.
-    if sample.tracking_error > task.tracking_tolerance && sample.sigma_min < task.solve.singular_threshold {
+    // Off the path because the arm cannot get there: singular with the lost direction mostly
+    // a pen translation (stretched out). A wrist singularity, which leaves the pen free to
+    // move, does not count.
+    if sample.tracking_error > task.tracking_tolerance
+        && sample.sigma_min < task.solve.singular_threshold
+        && deficient_direction_linear_share(data) > 0.5
+    {
         summary.record(
             ViolationKind::Reach,
             0,
@@ -529,6 +534,17 @@ fn record_verdict(task: &Task, summary: &mut Summary, sample: &Sample, data: &Da
             task.tracking_tolerance,
         );
     }
+}
+
+/// How much of the direction the TCP moves worst in (the least singular direction of `J`, a
+/// unit `[v; w]`) is a translation of the pen: near 1 for an arm stretched to its reach, small
+/// for a wrist singularity, which leaves the pen free to move.
+fn deficient_direction_linear_share(data: &Data) -> f64 {
+    let j = &data.jacobian;
+    let gram = nalgebra::Matrix6::from_iterator((j * j.transpose()).iter().copied());
+    let eigen = nalgebra::SymmetricEigen::new(gram);
+    let k = eigen.eigenvalues.imin();
+    eigen.eigenvectors.column(k).fixed_rows::<3>(0).norm()
 }
 
 fn finish(task: &Task, summary: &mut Summary) {

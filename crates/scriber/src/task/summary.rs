@@ -13,8 +13,10 @@ pub enum ViolationKind {
     RatedTorque,
     /// The pen is farther from the ideal path than the tracking tolerance.
     Tracking,
-    /// The path is not followed because the arm cannot get there: stretched out or at a
-    /// singularity (tracking error beyond the tolerance while the Jacobian is singular).
+    /// The path is not followed because the arm cannot get there: stretched out (tracking
+    /// error beyond the tolerance at a singular Jacobian whose lost direction is mostly a
+    /// translation of the pen, so the pen cannot move that way). Drawings certainly out of reach fail before the run
+    /// ([`crate::task::reach`]).
     Reach,
     /// A link's capsule reaches through the wall plane ([`crate::task::clearance`]); `joint`
     /// holds the link number.
