@@ -309,6 +309,7 @@ fn summary_json(scenario: &Scenario, summary: &Summary, seconds: f64) -> Value {
         "violations": summary.violations.iter().map(|v| json!({
             "kind": v.kind.label(), "joint": v.joint, "time_s": v.time, "segment": v.segment,
             "value": v.value, "limit": v.limit, "samples": v.samples, "worst": v.worst,
+            "stroke": v.stroke,
         })).collect::<Vec<_>>(),
         "warnings": summary.warnings,
         "notes": scenario.notes,

@@ -207,3 +207,54 @@ fn running_out_of_reach_during_the_run_is_a_reach_violation_and_a_wrist_singular
     assert!(drift.min_singular_value < report.task.solve.singular_threshold);
     assert!(!drift.violations.iter().any(|v| v.kind == ViolationKind::Reach));
 }
+
+/// Link radii come from the robot file (`link_radii`, exported back) or the scenario
+/// (`wall.link_radii`, which wins); bad ones name the file and the key.
+#[test]
+fn link_radii_from_robot_files_and_scenarios_and_their_errors() {
+    use scriber::model::robot_file;
+    let ur3 = scriber::catalog::load("ur3").unwrap();
+    let exported = robot_file::to_toml(ur3.description().unwrap());
+    assert!(!exported.contains("link_radii"));
+    let with = format!("link_radii = [0.07, 0.06, 0.05, 0.04, 0.03, 0.02]\n{exported}");
+    let model = robot_file::model_from_str(&with, "arm.toml").unwrap();
+    let expected = [0.07, 0.06, 0.05, 0.04, 0.03, 0.02];
+    assert_eq!(model.link_radii(), expected.map(Some));
+    let again = robot_file::to_toml(model.description().unwrap());
+    assert_eq!(robot_file::model_from_str(&again, "again.toml").unwrap(), model);
+    assert_eq!(scriber::task::clearance::link_radius(&ur3, 2), 0.04);
+
+    let short = format!("link_radii = [0.07]\n{exported}");
+    let err = robot_file::model_from_str(&short, "arm.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("arm.toml") && err.contains("link_radii") && err.contains("expected 6"),
+        "{err}"
+    );
+    let negative = format!("link_radii = [0.07, 0.06, -0.05, 0.04, 0.03, 0.02]\n{exported}");
+    let err = robot_file::model_from_str(&negative, "arm.toml")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("arm.toml") && err.contains("link_radii") && err.contains("-0.05"),
+        "{err}"
+    );
+
+    let base = Path::new(".");
+    let scenario = Scenario::from_str(
+        "[wall]\nlink_radii = [0.1, 0.1, 0.1, 0.1, 0.1, 0.1]\n",
+        "s.toml",
+        base,
+        "s",
+    )
+    .unwrap();
+    assert_eq!(scenario.task.model.link_radii(), [Some(0.1); 6]);
+    let err = Scenario::from_str("[wall]\nlink_radii = [0.1, 0.1]\n", "s.toml", base, "s")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("s.toml") && err.contains("wall.link_radii") && err.contains("expected 6"),
+        "{err}"
+    );
+}
