@@ -190,7 +190,8 @@ fn when_json(at: &When) -> Value {
     json!({ "time_s": at.time, "segment": at.segment, "stroke": at.stroke })
 }
 
-/// A JSON number, or `null` for an infinity (JSON has none), with a word for what it means.
+/// A JSON number, or `null` for an infinity (JSON has none; the `status` beside it says
+/// `unbounded`).
 fn force_json(force: f64) -> Value {
     if force.is_finite() {
         json!(force)
