@@ -91,10 +91,20 @@ pub struct DrawArgs {
     #[arg(long, value_name = "N", default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     pub csv_every: u64,
     /// Warn before the run when trajectory.csv would be larger than this, GB (10^9 bytes).
-    #[arg(long, value_name = "GB", default_value_t = 1.0)]
+    #[arg(long, value_name = "GB", default_value_t = 1.0, value_parser = non_negative_gb)]
     pub csv_warn_gb: f64,
     /// Write no trajectory.csv (an old one in the output folder is removed, so it cannot
     /// pass for this run's).
     #[arg(long, conflicts_with = "csv_every")]
     pub no_csv: bool,
+}
+
+/// A size in GB: a finite number >= 0.
+fn non_negative_gb(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!(
+            "expected a size in GB, a finite number >= 0, got `{text}`"
+        )),
+    }
 }

@@ -449,3 +449,40 @@ impl Summary {
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hand-solved intervals of `|a + f b| <= 20`: `(a, b) = (10, 2)` gives `[-15, 5]`,
+    /// `(-30, 4)` gives `[2.5, 12.5]`, `(5, -1)` gives `[-15, 25]` (ends swapped); together
+    /// `[2.5, 5]`. A sample with `b = 0` and `|a| > 20` empties it.
+    #[test]
+    fn headroom_intervals_intersect_as_solved_by_hand() {
+        let at = |time| When {
+            time,
+            segment: 1,
+            stroke: 1,
+        };
+        let mut h = HeadroomInterval::unbounded();
+        assert_eq!(h.largest_force(), Some(f64::INFINITY));
+        h.add(10.0, 2.0, 20.0, at(0.0));
+        assert_eq!((h.lowest, h.highest), (-15.0, 5.0));
+        h.add(-30.0, 4.0, 20.0, at(1.0));
+        h.add(5.0, -1.0, 20.0, at(2.0));
+        assert_eq!((h.lowest, h.highest), (2.5, 5.0));
+        assert_eq!(h.largest_force(), Some(5.0));
+        assert_eq!(h.highest_at.map(|w| w.time), Some(0.0));
+        assert_eq!(h.lowest_at.map(|w| w.time), Some(1.0));
+        // Round-off of a zero lever arm counts as zero: no bound from it.
+        h.add(1.0, 1e-17, 20.0, at(3.0));
+        assert_eq!((h.lowest, h.highest), (2.5, 5.0));
+        h.add(25.0, 0.0, 20.0, at(4.0));
+        assert_eq!(h.largest_force(), None);
+        // An interval wholly below zero admits no pressing force either.
+        let mut below = HeadroomInterval::unbounded();
+        below.add(30.0, 1.0, 20.0, at(0.0));
+        assert_eq!((below.lowest, below.highest), (-50.0, -10.0));
+        assert_eq!(below.largest_force(), None);
+    }
+}

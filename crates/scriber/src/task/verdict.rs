@@ -169,6 +169,15 @@ impl Verdict {
             ),
             None => {}
         }
+        for (i, interval) in summary.headroom.iter().enumerate() {
+            if let Some(h) = interval.filter(|h| h.lowest > 0.0 && h.largest_force().is_some()) {
+                lines.push(format!(
+                    "  joint {} needs at least {:.3} N of pressing to stay within its rating",
+                    i + 1,
+                    h.lowest
+                ));
+            }
+        }
         if let Some(c) = &self.link_clearance {
             lines.push(format!(
                 "  closest link to the wall: link {} at {:.1} mm{} (t = {:.3} s)",
