@@ -158,6 +158,43 @@ mod tests {
         assert!((sphere.radius.unwrap() - expected).abs() < 1e-12);
     }
 
+    /// No pose of any built-in arm puts the TCP outside its sphere (forward kinematics at
+    /// 2000 pseudo-random joint vectors each); the farthest of them come to 80 to 89% of the
+    /// radius (UR3: 0.586 of 0.737 m), the rest is offsets that cannot all line up.
+    #[test]
+    fn forward_kinematics_never_leaves_the_reach_sphere() {
+        let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut uniform = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for name in catalog::names() {
+            let model = catalog::load(name).unwrap();
+            let sphere = ReachSphere::of(&model);
+            let radius = sphere.radius.unwrap();
+            let mut data = crate::model::Data::new(&model);
+            let mut farthest: f64 = 0.0;
+            for _ in 0..2000 {
+                let q: Vec<f64> = (0..model.dof())
+                    .map(|_| (uniform() * 2.0 - 1.0) * std::f64::consts::PI)
+                    .collect();
+                let tcp = crate::algorithm::forward_kinematics(&model, &mut data, &q).translation;
+                let distance = (tcp - sphere.center).norm();
+                assert!(
+                    distance <= radius + 1e-12,
+                    "{name}: {distance} > {radius} at {q:?}"
+                );
+                farthest = farthest.max(distance);
+            }
+            assert!(
+                farthest > 0.6 * radius,
+                "{name}: the sphere is far too loose: {farthest} of {radius}"
+            );
+        }
+    }
+
     /// A line on a wall 0.5 m in front of the UR3's shoulder, running out to 1.0 m sideways:
     /// its far end is sqrt(0.5^2 + 1.0^2) = 1.1180 m from the shoulder, 0.3815 m beyond the
     /// 0.7365 m reach.
