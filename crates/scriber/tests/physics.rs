@@ -151,6 +151,7 @@ fn rpr_description(convention: Convention) -> DhRobot {
             com: [0.0, 0.005, -0.03],
             inertia: [1e-4, 1e-4, 5e-5, 0.0, 0.0, 1e-5],
         }),
+        link_radii: None,
     }
 }
 
@@ -1017,6 +1018,7 @@ fn standard_to_modified(standard: &DhRobot) -> DhRobot {
             rpy: [roll, pitch, yaw],
             ..tool
         }),
+        link_radii: None,
     }
 }
 
@@ -1289,6 +1291,7 @@ fn planar_2r(p: &Planar) -> Model {
         gravity: [0.0, -G0, 0.0],
         joints: rows,
         tool: None,
+        link_radii: None,
     }
     .to_model()
     .unwrap()
@@ -1412,6 +1415,7 @@ fn vertical_lift(convention: Convention, alpha: f64, mass: f64) -> Model {
             [0.01, 0.02, 0.015, 0.0, 0.0, 0.0],
         )],
         tool: None,
+        link_radii: None,
     }
     .to_model()
     .unwrap()
