@@ -30,8 +30,11 @@ pub enum Command {
 pub enum RobotAction {
     /// Print the DH table, inertials, limits and rated torques.
     Show {
-        /// A built-in name (see `scriber robots`) or a robot file.
+        /// A built-in name (see `scriber robots`), a robot file or a URDF file.
         robot: String,
+        /// URDF only: the tip link (default: the end of the longest chain of movable joints).
+        #[arg(long, value_name = "LINK")]
+        tip: Option<String>,
     },
     /// Print the model as a robot file that loads back to the same model.
     Export {
@@ -42,9 +45,13 @@ pub enum RobotAction {
 
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// A built-in name (see `scriber robots`) or a robot file.
+    /// A built-in name (see `scriber robots`), a robot file or a URDF file.
     #[arg(long)]
     pub robot: String,
+    /// URDF only: the tip link, the TCP (default: the end of the longest chain of movable
+    /// joints).
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
     /// Joint positions, comma-separated (rad or m; degrees for revolute joints with --deg).
     #[arg(long, allow_hyphen_values = true, value_name = "Q1,Q2,...")]
     pub q: String,

@@ -50,7 +50,7 @@ fn rows(m: &nalgebra::DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 pub fn run(args: &EvalArgs) -> Result<ExitCode> {
-    let model = catalog::resolve(&args.robot)?;
+    let model = catalog::resolve_with(&args.robot, args.tip.as_deref(), std::path::Path::new("."))?;
     let q = joint_values(&model, "q", Some(&args.q), args.deg)?;
     let qd = joint_values(&model, "qd", args.qd.as_deref(), args.deg)?;
     let qdd = joint_values(&model, "qdd", args.qdd.as_deref(), args.deg)?;

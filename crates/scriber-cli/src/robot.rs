@@ -27,7 +27,11 @@ pub fn list() -> Result<ExitCode> {
 
 pub fn run(action: RobotAction) -> Result<ExitCode> {
     match action {
-        RobotAction::Show { robot } => show(&catalog::resolve(&robot)?),
+        RobotAction::Show { robot, tip } => show(&catalog::resolve_with(
+            &robot,
+            tip.as_deref(),
+            std::path::Path::new("."),
+        )?),
         RobotAction::Export { robot } => {
             let model = catalog::resolve(&robot)?;
             let description = model
@@ -96,6 +100,9 @@ fn show(model: &Model) -> Result<ExitCode> {
             println!("tool: none (the TCP is the last DH frame)");
         }
     }
+    if model.description().is_none() {
+        show_joints(model);
+    }
     println!();
     println!("Limits and ratings");
     println!(
@@ -118,5 +125,47 @@ fn show(model: &Model) -> Result<ExitCode> {
             joint.kind.effort_unit()
         );
     }
+    if !model.notes().is_empty() {
+        println!();
+        println!("Notes");
+        for note in model.notes() {
+            println!("- {note}");
+        }
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Joints and bodies of a model without a DH table (a URDF): names, kinds, axes, masses.
+fn show_joints(model: &Model) {
+    println!();
+    println!("Joints (axis in the joint's child link frame; joint frames move along their z)");
+    println!(
+        "{:>5} {:<28} {:>10} {:>28} {:>9} {:>30}",
+        "joint", "name", "kind", "axis", "mass kg", "com [m] (joint frame)"
+    );
+    for (i, (joint, body)) in model.joints().iter().zip(model.bodies()).enumerate() {
+        // joint_from_link maps link axes to joint axes; the axis is joint z in link axes.
+        let axis = joint.joint_from_link.rotation.transpose() * nalgebra::Vector3::z();
+        let kind = match (joint.kind, joint.limits) {
+            (scriber::JointKind::Revolute, None) => "continuous",
+            (scriber::JointKind::Revolute, Some(_)) => "revolute",
+            (scriber::JointKind::Prismatic, _) => "prismatic",
+        };
+        println!(
+            "{:>5} {:<28} {:>10} {:>28} {:>9.4} {:>30}",
+            i + 1,
+            joint.name,
+            kind,
+            format!("({:.4}, {:.4}, {:.4})", axis.x, axis.y, axis.z),
+            body.mass,
+            format!("({:.5}, {:.5}, {:.5})", body.com.x, body.com.y, body.com.z)
+        );
+    }
+    let tcp = model.joint_from_tcp();
+    let t = tcp.translation;
+    println!();
+    println!(
+        "TCP in the last joint frame: xyz ({:.5}, {:.5}, {:.5}) m",
+        t.x, t.y, t.z
+    );
 }

@@ -42,6 +42,18 @@ pub enum Error {
         /// What is wrong, with line and column when known.
         message: String,
     },
+    /// A URDF file describes something scriber cannot model, or an impossible value.
+    #[error("{source_name}: {element}{}: {problem}", .attribute.as_ref().map(|a| format!(", `{a}`")).unwrap_or_default())]
+    InvalidUrdf {
+        /// Path of the file.
+        source_name: String,
+        /// The element at fault: ``joint `elbow` ``, ``link `tool0` ``, ``robot `ur5` ``, ``tip `x` ``.
+        element: String,
+        /// Its attribute at fault (`limit lower/upper`, `inertial mass value`, `axis xyz`, ...).
+        attribute: Option<String>,
+        /// What is wrong or was expected.
+        problem: String,
+    },
     /// A name that is neither a built-in robot nor an existing file.
     #[error("unknown robot `{name}`: expected a built-in name ({known}) or the path of a robot file")]
     UnknownRobot {

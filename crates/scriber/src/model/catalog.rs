@@ -8,7 +8,7 @@
 //! Each file cites the source of its figures in comments; `scriber robot export NAME`
 //! prints it.
 
-use super::{robot_file, Model};
+use super::{robot_file, urdf, Model};
 use crate::error::{Error, Result};
 use std::path::Path;
 
@@ -48,19 +48,54 @@ pub fn load(name: &str) -> Result<Model> {
     }
 }
 
-/// Loads a built-in model by name, or else a robot file by path.
+/// Loads a built-in model by name, or else a robot file or URDF file by path (relative to
+/// the working directory).
 ///
 /// # Errors
-/// [`Error::UnknownRobot`] when `name_or_path` is neither; [`Error::Parse`] for a bad file.
+/// [`Error::UnknownRobot`] when `name_or_path` is neither; [`Error::Parse`] or
+/// [`Error::InvalidUrdf`] for a bad file.
 pub fn resolve(name_or_path: &str) -> Result<Model> {
-    if source(name_or_path).is_some() {
-        return load(name_or_path);
+    resolve_with(name_or_path, None, Path::new("."))
+}
+
+/// Loads a built-in model by name, or else the file `base/name`: a URDF (a file that starts
+/// with an XML tag) compiled up to the link `tip` (see [`urdf`]), or a robot file. Scenario
+/// files and the command line both name robots through this function.
+///
+/// # Errors
+/// [`Error::UnknownRobot`] when `name` is neither a built-in name nor an existing file;
+/// [`Error::Parse`] or [`Error::InvalidUrdf`] for a bad file; [`Error::InvalidModel`] for a
+/// `tip` given with a model that is not a URDF.
+pub fn resolve_with(name: &str, tip: Option<&str>, base: &Path) -> Result<Model> {
+    let no_tip = || -> Result<()> {
+        match tip {
+            Some(tip) => Err(Error::InvalidModel {
+                field: "tip",
+                problem: format!(
+                    "`{tip}` given, but `{name}` is not a URDF file: only URDF models have a choice of tip link"
+                ),
+            }),
+            None => Ok(()),
+        }
+    };
+    if source(name).is_some() {
+        no_tip()?;
+        return load(name);
     }
-    let path = Path::new(name_or_path);
-    if path.exists() {
-        return robot_file::load(path);
+    let path = base.join(name);
+    if path.is_file() {
+        let source_name = path.display().to_string();
+        let text = std::fs::read_to_string(&path).map_err(|e| Error::Parse {
+            source_name: source_name.clone(),
+            message: format!("cannot read the robot file: {e}"),
+        })?;
+        if urdf::looks_like_urdf(&text) {
+            return urdf::model_from_str(&text, &source_name, tip);
+        }
+        no_tip()?;
+        return robot_file::model_from_str(&text, &source_name);
     }
-    load(name_or_path)
+    load(name)
 }
 
 #[cfg(test)]

@@ -14,6 +14,7 @@ pub mod catalog;
 mod data;
 pub mod dh;
 pub mod robot_file;
+pub mod urdf;
 
 pub use data::Data;
 
@@ -167,6 +168,8 @@ pub struct Model {
     joint_from_tcp: Transform,
     gravity: Vec3,
     description: Option<dh::DhRobot>,
+    /// What the loader simplified (locked joints, folded links), for the user.
+    notes: Vec<String>,
     /// One a joint, derived from `joints` and `joint_from_tcp`.
     link_frames: Vec<LinkFrame>,
     /// The shape of each `parent_from_joint` rotation.
@@ -287,6 +290,7 @@ impl Model {
             joint_from_tcp,
             gravity,
             description: None,
+            notes: Vec::new(),
             link_frames,
             parent_rotations,
             tcp_rotation,
@@ -298,6 +302,64 @@ impl Model {
     pub(crate) fn with_description(mut self, description: dh::DhRobot) -> Model {
         self.description = Some(description);
         self
+    }
+
+    /// Attaches notes on what the loader simplified.
+    pub(crate) fn with_notes(mut self, notes: Vec<String>) -> Model {
+        self.notes = notes;
+        self
+    }
+
+    /// What the loader simplified to build this model (for a URDF: movable joints off the
+    /// chain locked at zero), one sentence each; empty for DH models.
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
+    /// This model with a tool fixed to its TCP: the new TCP is placed in the current TCP
+    /// frame by `tool.xyz` then `tool.rpy` (`Rz(yaw) Ry(pitch) Rx(roll)`), and the tool's
+    /// mass joins the last body. The tool's `com` and `inertia` (about its centre of mass)
+    /// are in the **tool frame**, the new TCP frame.
+    ///
+    /// # Errors
+    /// [`Error::InvalidTool`] naming the field of a non-finite or impossible value.
+    pub fn with_tool(&self, tool: &dh::DhTool) -> Result<Model> {
+        let bad = |field: &'static str, problem: String| Error::InvalidTool { field, problem };
+        if tool.xyz.iter().any(|x| !x.is_finite()) {
+            return Err(bad("xyz", "must be three finite numbers, m".into()));
+        }
+        if tool.rpy.iter().any(|x| !x.is_finite()) {
+            return Err(bad("rpy", "must be three finite numbers, rad".into()));
+        }
+        let in_tool = Inertial {
+            mass: tool.mass,
+            com: Vec3::from(tool.com),
+            inertia: Inertial::inertia_from_components(tool.inertia),
+        };
+        in_tool.check().map_err(|(field, problem)| bad(field, problem))?;
+        let joint_from_tcp = self
+            .joint_from_tcp
+            .compose(&Transform::from_xyz_rpy(tool.xyz, tool.rpy));
+        let mut bodies = self.bodies.clone();
+        let last = bodies.len() - 1;
+        bodies[last] = bodies[last].combined(&in_tool.transformed(&joint_from_tcp));
+        let mut model = Model::new(
+            self.name.clone(),
+            self.joints.clone(),
+            bodies,
+            joint_from_tcp,
+            self.gravity,
+        )?
+        .with_notes(self.notes.clone());
+        // A DH description without a tool still describes the model with this one.
+        if let Some(description) = &self.description {
+            if description.tool.is_none() {
+                let mut description = description.clone();
+                description.tool = Some(tool.clone());
+                model = model.with_description(description);
+            }
+        }
+        Ok(model)
     }
 
     /// The model's name.

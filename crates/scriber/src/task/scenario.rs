@@ -2,7 +2,15 @@
 //! default; unknown keys are an error. See `examples/*.toml` for annotated files.
 //!
 //! ```toml
-//! robot = "ur3-report"               # built-in name or robot file (relative to this file)
+//! robot = "ur3-report"               # built-in name, robot file or URDF (relative to this file)
+//! # tip = "tool0"                    # URDF only: the tip link (default: end of the longest chain)
+//!
+//! # [tool]                           # optional: a tool fixed to the robot's TCP, placed in the
+//! # xyz = [0.0, 0.0, 0.12]           # TCP frame by xyz then rpy; its com and inertia are in the
+//! # rpy = [0.0, 0.0, 0.0]            # tool frame (the new TCP); its mass joins the last body
+//! # mass = 0.05
+//! # com = [0.0, 0.0, -0.06]
+//! # inertia = [1e-5, 1e-5, 1e-6, 0.0, 0.0, 0.0]
 //! dynamics = "quasi-static"          # or "full"
 //!
 //! [start]
@@ -55,7 +63,7 @@ use crate::algorithm;
 use crate::catalog;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
-use crate::model::{robot_file, Data, JointKind, Model};
+use crate::model::{Data, JointKind, Model};
 use serde::Deserialize;
 use std::path::Path as FsPath;
 
@@ -64,6 +72,10 @@ use std::path::Path as FsPath;
 struct ScenarioFile {
     name: Option<String>,
     robot: Option<String>,
+    /// The tip link of a URDF robot.
+    tip: Option<String>,
+    /// A tool fixed to the robot's TCP, as in robot files.
+    tool: Option<crate::model::dh::DhTool>,
     dynamics: Option<String>,
     #[serde(default)]
     start: StartFile,
@@ -324,24 +336,19 @@ impl Scenario {
     }
 }
 
-fn load_robot(name: &str, base: &FsPath) -> Result<Model> {
-    if catalog::source(name).is_some() {
-        return catalog::load(name);
-    }
+fn load_robot(name: &str, tip: Option<&str>, base: &FsPath) -> Result<Model> {
     let path = base.join(name);
-    if path.exists() {
-        return robot_file::load(&path);
-    }
-    catalog::resolve(name).map_err(|_| {
-        invalid(
+    if catalog::source(name).is_none() && !path.is_file() {
+        return Err(invalid(
             "robot",
             format!(
-                "`{name}` is neither a built-in robot ({}) nor a robot file ({} does not exist)",
+                "`{name}` is neither a built-in robot ({}) nor a robot or URDF file ({} does not exist)",
                 catalog::names().collect::<Vec<_>>().join(", "),
                 path.display()
             ),
-        )
-    })
+        ));
+    }
+    catalog::resolve_with(name, tip, base)
 }
 
 fn shape(file: ShapeFile) -> Shape {
@@ -403,8 +410,16 @@ fn shape(file: ShapeFile) -> Shape {
 }
 
 fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenario> {
-    let model = load_robot(file.robot.as_deref().unwrap_or("ur3-report"), base)?;
-    let mut notes = Vec::new();
+    let mut model = load_robot(
+        file.robot.as_deref().unwrap_or("ur3-report"),
+        file.tip.as_deref(),
+        base,
+    )?;
+    if let Some(tool) = &file.tool {
+        // Placed in the frame of the robot's TCP; com and inertia in the tool frame.
+        model = model.with_tool(tool)?;
+    }
+    let mut notes: Vec<String> = model.notes().to_vec();
     let dynamics = match file.dynamics.as_deref().unwrap_or("quasi-static") {
         "quasi-static" => Dynamics::QuasiStatic,
         "full" => Dynamics::Full,
