@@ -1,0 +1,692 @@
+//! The URDF loader on hand-written files: joint axes that are not z give the same robot as
+//! the same arm written with z axes, fixed joints and side branches fold into the right
+//! bodies (checked against inertials merged by hand), and every refusal names the joint or
+//! link and the attribute.
+
+use nalgebra::{Rotation3, Vector3};
+use scriber::algorithm;
+use scriber::model::urdf;
+use scriber::spatial::Transform;
+use scriber::{Data, Error, Model};
+
+type Mat3 = nalgebra::Matrix3<f64>;
+
+fn load(text: &str, tip: Option<&str>) -> scriber::model::Model {
+    urdf::model_from_str(text, "test.urdf", tip).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn refusal(text: &str, tip: Option<&str>) -> String {
+    match urdf::model_from_str(text, "test.urdf", tip) {
+        Ok(_) => panic!("loaded a URDF that should be refused:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn rpy_of(r: &Mat3) -> [f64; 3] {
+    let (roll, pitch, yaw) = Rotation3::from_matrix_unchecked(*r).euler_angles();
+    [roll, pitch, yaw]
+}
+
+fn triple(v: [f64; 3]) -> String {
+    format!("{} {} {}", v[0], v[1], v[2])
+}
+
+/// One movable joint of a test arm and the link it moves.
+struct Segment {
+    kind: &'static str,
+    /// Joint origin in the parent link frame.
+    origin: Transform,
+    axis: [f64; 3],
+    mass: f64,
+    /// Inertial origin in the link frame.
+    inertial_origin: Transform,
+    /// Inertia about the com, inertial-frame axes.
+    inertia: [f64; 6],
+}
+
+fn origin_tag(t: &Transform) -> String {
+    format!(
+        r#"<origin xyz="{}" rpy="{}"/>"#,
+        triple(t.translation.into()),
+        triple(rpy_of(&t.rotation))
+    )
+}
+
+/// A URDF of a chain `base -> link1 -> ... -> linkN -> tip` (the last joint fixed).
+fn chain_urdf(segments: &[Segment], tip_origin: &Transform) -> String {
+    let mut text = String::from("<robot name=\"test\">\n<link name=\"base\"/>\n");
+    for (i, s) in segments.iter().enumerate() {
+        let [ixx, iyy, izz, ixy, ixz, iyz] = s.inertia;
+        text += &format!(
+            "<link name=\"link{n}\"><inertial>{o}<mass value=\"{m}\"/>\
+             <inertia ixx=\"{ixx}\" iyy=\"{iyy}\" izz=\"{izz}\" ixy=\"{ixy}\" ixz=\"{ixz}\" iyz=\"{iyz}\"/>\
+             </inertial></link>\n",
+            n = i + 1,
+            o = origin_tag(&s.inertial_origin),
+            m = s.mass
+        );
+        let parent = if i == 0 {
+            "base".to_string()
+        } else {
+            format!("link{i}")
+        };
+        text += &format!(
+            "<joint name=\"j{n}\" type=\"{kind}\"><parent link=\"{parent}\"/><child link=\"link{n}\"/>\
+             {o}<axis xyz=\"{axis}\"/><limit lower=\"-2\" upper=\"2\" effort=\"10\" velocity=\"1\"/></joint>\n",
+            n = i + 1,
+            kind = s.kind,
+            o = origin_tag(&s.origin),
+            axis = triple(s.axis)
+        );
+    }
+    text += &format!(
+        "<link name=\"tip\"/><joint name=\"tip_joint\" type=\"fixed\"><parent link=\"link{}\"/>\
+         <child link=\"tip\"/>{}</joint>\n</robot>\n",
+        segments.len(),
+        origin_tag(tip_origin)
+    );
+    text
+}
+
+fn rotation(r: Mat3) -> Transform {
+    Transform {
+        rotation: r,
+        translation: Vector3::zeros(),
+    }
+}
+
+fn rpy(r: f64, p: f64, y: f64) -> Mat3 {
+    *Rotation3::from_euler_angles(r, p, y).matrix()
+}
+
+fn xyz_rpy(xyz: [f64; 3], r: [f64; 3]) -> Transform {
+    Transform::from_xyz_rpy(xyz, r)
+}
+
+/// An arm with every axis along z: revolute, revolute, prismatic, revolute.
+fn z_arm() -> Vec<Segment> {
+    let seg = |kind, xyz, r, mass, com, inertia| Segment {
+        kind,
+        origin: xyz_rpy(xyz, r),
+        axis: [0.0, 0.0, 1.0],
+        mass,
+        inertial_origin: xyz_rpy(com, [0.3, -0.2, 0.1]),
+        inertia,
+    };
+    vec![
+        seg(
+            "revolute",
+            [0.0, 0.0, 0.1],
+            [0.0, 0.0, 0.0],
+            2.0,
+            [0.01, 0.02, 0.05],
+            [0.02, 0.03, 0.04, 0.001, -0.002, 0.003],
+        ),
+        seg(
+            "revolute",
+            [0.05, 0.1, 0.2],
+            [1.2, 0.3, -0.4],
+            3.0,
+            [0.2, 0.0, 0.01],
+            [0.05, 0.06, 0.02, 0.0, 0.004, 0.0],
+        ),
+        seg(
+            "prismatic",
+            [0.3, 0.0, 0.0],
+            [-0.5, 0.7, 0.2],
+            1.5,
+            [0.0, 0.05, 0.1],
+            [0.01, 0.012, 0.008, 0.0, 0.0, 0.001],
+        ),
+        seg(
+            "revolute",
+            [0.0, 0.1, 0.15],
+            [0.4, 1.1, -0.9],
+            0.7,
+            [0.0, 0.0, 0.03],
+            [0.002, 0.003, 0.0015, 0.0, 0.0, 0.0],
+        ),
+    ]
+}
+
+/// The same arm with link `i`'s frame turned by `turns[i]`: every axis, origin and inertial
+/// re-expressed in the turned frames, so the physical robot is the same.
+fn turned_arm(arm: &[Segment], turns: &[Mat3]) -> Vec<Segment> {
+    arm.iter()
+        .enumerate()
+        .map(|(i, s)| {
+            let before = if i == 0 {
+                Transform::identity()
+            } else {
+                rotation(turns[i - 1])
+            };
+            let turn = rotation(turns[i]);
+            let axis = turns[i].transpose() * Vector3::from(s.axis);
+            Segment {
+                kind: s.kind,
+                origin: before.inverse().compose(&s.origin).compose(&turn),
+                axis: axis.into(),
+                mass: s.mass,
+                inertial_origin: turn.inverse().compose(&s.inertial_origin),
+                inertia: s.inertia,
+            }
+        })
+        .collect()
+}
+
+const STATES: [[f64; 4]; 3] = [
+    [0.3, -0.7, 0.05, 1.1],
+    [-1.2, 0.4, -0.08, -0.5],
+    [2.0, 1.5, 0.12, 0.2],
+];
+
+fn assert_same_robot(a: &Model, b: &Model, tol: f64) {
+    assert_eq!(a.dof(), b.dof());
+    let (mut da, mut db) = (Data::new(a), Data::new(b));
+    let close = |what: &str, x: &[f64], y: &[f64]| {
+        for (k, (u, v)) in x.iter().zip(y).enumerate() {
+            assert!((u - v).abs() <= tol, "{what}[{k}]: {u} vs {v}");
+        }
+    };
+    for q in STATES {
+        let qd = [0.4, -0.3, 0.2, 0.9];
+        let qdd = [-0.2, 0.5, 0.3, -0.7];
+        let wrench = [3.0, -2.0, 1.0, 0.3, -0.2, 0.1];
+        let ta = algorithm::forward_kinematics(a, &mut da, &q).to_homogeneous_rows();
+        let tb = algorithm::forward_kinematics(b, &mut db, &q).to_homogeneous_rows();
+        close("pose", ta.as_flattened(), tb.as_flattened());
+        let ja = algorithm::jacobian(a, &mut da, &q).clone();
+        close(
+            "jacobian",
+            ja.as_slice(),
+            algorithm::jacobian(b, &mut db, &q).as_slice(),
+        );
+        let ga = algorithm::gravity(a, &mut da, &q).clone();
+        close(
+            "gravity",
+            ga.as_slice(),
+            algorithm::gravity(b, &mut db, &q).as_slice(),
+        );
+        let ma = algorithm::mass_matrix(a, &mut da, &q).clone();
+        close(
+            "mass matrix",
+            ma.as_slice(),
+            algorithm::mass_matrix(b, &mut db, &q).as_slice(),
+        );
+        let ra = algorithm::rnea(a, &mut da, &q, &qd, &qdd, &wrench).clone();
+        close(
+            "tau",
+            ra.as_slice(),
+            algorithm::rnea(b, &mut db, &q, &qd, &qdd, &wrench).as_slice(),
+        );
+    }
+}
+
+#[test]
+fn axes_that_are_not_z_give_the_same_robot_as_z_axes() {
+    let tip = xyz_rpy([0.02, -0.01, 0.08], [0.1, 0.2, 0.3]);
+    let arm = z_arm();
+    let reference = load(&chain_urdf(&arm, &tip), Some("tip"));
+    // Principal directions (x, -y, -z) and a general one.
+    let turns = [
+        rpy(0.0, std::f64::consts::FRAC_PI_2, 0.0),
+        rpy(std::f64::consts::FRAC_PI_2, 0.0, 0.0),
+        rpy(std::f64::consts::PI, 0.0, 0.0),
+        rpy(0.7, -0.4, 1.9),
+    ];
+    let turned = turned_arm(&arm, &turns);
+    let axes: Vec<[f64; 3]> = turned.iter().map(|s| s.axis).collect();
+    assert!(
+        axes.iter().all(|a| (a[2] - 1.0).abs() > 1e-3),
+        "every axis must differ from z: {axes:?}"
+    );
+    let tip_turned = rotation(turns[3]).inverse().compose(&tip);
+    let model = load(&chain_urdf(&turned, &tip_turned), Some("tip"));
+    // The URDF text rounds nothing (shortest round-trip floats), so only the kernels'
+    // round-off remains.
+    assert_same_robot(&reference, &model, 1e-12);
+    // Link frames are the URDF link frames: the turned arm's are the reference's, turned.
+    let (mut dr, mut dm) = (Data::new(&reference), Data::new(&model));
+    for q in STATES {
+        algorithm::forward_kinematics(&reference, &mut dr, &q);
+        algorithm::forward_kinematics(&model, &mut dm, &q);
+        for (i, turn) in turns.iter().enumerate() {
+            let expected = dr.base_from_link[i].compose(&rotation(*turn));
+            let got = dm.base_from_link[i];
+            assert!(
+                (got.rotation - expected.rotation).norm() < 1e-12,
+                "link {}",
+                i + 1
+            );
+            assert!(
+                (got.translation - expected.translation).norm() < 1e-12,
+                "link {}",
+                i + 1
+            );
+        }
+    }
+    assert_eq!(model.joints()[2].kind, scriber::JointKind::Prismatic);
+    assert_eq!(model.joints()[1].name, "j2");
+    assert_eq!(model.joints()[0].limits, Some([-2.0, 2.0]));
+    assert_eq!(model.joints()[0].max_torque, Some(10.0));
+    assert_eq!(model.joints()[0].max_velocity, Some(1.0));
+}
+
+#[test]
+fn a_non_unit_axis_is_normalised() {
+    let tip = Transform::identity();
+    let arm = z_arm();
+    let mut long = z_arm();
+    long[1].axis = [0.0, 0.0, 2.5];
+    assert_same_robot(
+        &load(&chain_urdf(&arm, &tip), Some("tip")),
+        &load(&chain_urdf(&long, &tip), Some("tip")),
+        1e-15,
+    );
+}
+
+const ONE_JOINT_HEAD: &str = r#"<robot name="one">
+  <link name="base"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="arm"/>
+    <origin xyz="0 0 0.1" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="5" velocity="2"/>
+  </joint>
+"#;
+
+#[test]
+fn a_fixed_joint_folds_into_the_body_as_merged_by_hand() {
+    // arm: 1 kg at its origin, inertia diag(a, b, c); extra: 1 kg, 0.2 m along arm x,
+    // turned a quarter about z, inertia diag(p, q, r) in its own axes.
+    let (a, b, c, p, q, r) = (0.01, 0.02, 0.03, 0.004, 0.005, 0.006);
+    let split = format!(
+        r#"{ONE_JOINT_HEAD}
+  <link name="arm"><inertial><mass value="1"/>
+    <inertia ixx="{a}" iyy="{b}" izz="{c}" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="bolt" type="fixed"><parent link="arm"/><child link="extra"/>
+    <origin xyz="0.2 0 0" rpy="0 0 1.5707963267948966"/></joint>
+  <link name="extra"><inertial><mass value="1"/>
+    <inertia ixx="{p}" iyy="{q}" izz="{r}" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>"#
+    );
+    // By hand: mass 2 at x = 0.1; the quarter turn swaps p and q; each mass is 0.1 m from
+    // the common centre along x, adding 2 * 1 kg * 0.01 m^2 about y and z.
+    let merged = format!(
+        r#"{ONE_JOINT_HEAD}
+  <link name="arm"><inertial><origin xyz="0.1 0 0"/><mass value="2"/>
+    <inertia ixx="{}" iyy="{}" izz="{}" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="bolt" type="fixed"><parent link="arm"/><child link="extra"/>
+    <origin xyz="0.2 0 0" rpy="0 0 1.5707963267948966"/></joint>
+  <link name="extra"/>
+</robot>"#,
+        a + q,
+        b + p + 0.02,
+        c + r + 0.02
+    );
+    let folded = load(&split, Some("extra"));
+    let by_hand = load(&merged, Some("extra"));
+    assert_eq!(folded.dof(), 1);
+    let (x, y) = (folded.bodies()[0], by_hand.bodies()[0]);
+    assert!((x.mass - 2.0).abs() < 1e-15);
+    assert!((x.com - y.com).norm() < 1e-15, "{} vs {}", x.com, y.com);
+    assert!(
+        (x.inertia - y.inertia).norm() < 1e-15,
+        "{} vs {}",
+        x.inertia,
+        y.inertia
+    );
+    assert!(folded.notes().is_empty());
+    // The TCP is the extra link's frame: 0.2 m along x, a quarter turn.
+    let tcp = folded.joint_from_tcp();
+    assert!((tcp.translation - Vector3::new(0.2, 0.0, 0.0)).norm() < 1e-15);
+    assert!((tcp.rotation - rpy(0.0, 0.0, std::f64::consts::FRAC_PI_2)).norm() < 1e-15);
+}
+
+#[test]
+fn inertial_origin_rotation_turns_the_inertia() {
+    // An inertia diag(1, 2, 3) turned a quarter about x by the inertial's rpy is diag(1, 3, 2).
+    let text = format!(
+        r#"{ONE_JOINT_HEAD}
+  <link name="arm"><inertial><origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/><mass value="1"/>
+    <inertia ixx="1" iyy="2" izz="3" ixy="0" ixz="0" iyz="0"/></inertial></link>
+</robot>"#
+    );
+    let model = load(&text, None);
+    let expected = Mat3::from_diagonal(&Vector3::new(1.0, 3.0, 2.0));
+    assert!(
+        (model.bodies()[0].inertia - expected).norm() < 1e-15,
+        "{}",
+        model.bodies()[0].inertia
+    );
+}
+
+/// `base -> j1 -> link1 -> j2 -> link2 -> j3 -> link3`, with `branch` hanging from link2.
+fn arm_with_branch(branch: &str) -> String {
+    let link = |name: &str, mass: f64, com: &str| {
+        format!(
+            r#"<link name="{name}"><inertial><origin xyz="{com}" rpy="0.1 0.2 0.3"/><mass value="{mass}"/>
+            <inertia ixx="0.01" iyy="0.02" izz="0.015" ixy="0.001" ixz="0" iyz="0"/></inertial></link>"#
+        )
+    };
+    let joint = |name: &str, parent: &str, child: &str, xyz: &str, axis: &str| {
+        format!(
+            r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>
+            <origin xyz="{xyz}" rpy="0 0.5 0"/><axis xyz="{axis}"/>
+            <limit lower="-2" upper="2" effort="10" velocity="1"/></joint>"#
+        )
+    };
+    [
+        "<robot name=\"branchy\"><link name=\"base\"/>".to_string(),
+        link("link1", 2.0, "0 0 0.1"),
+        link("link2", 1.5, "0.2 0 0"),
+        link("link3", 0.5, "0 0.05 0"),
+        joint("j1", "base", "link1", "0 0 0.1", "0 0 1"),
+        joint("j2", "link1", "link2", "0 0 0.2", "0 1 0"),
+        joint("j3", "link2", "link3", "0.3 0 0", "1 0 0"),
+        branch.to_string(),
+        "</robot>".to_string(),
+    ]
+    .concat()
+}
+
+const MASSIVE: &str = r#"<inertial><origin xyz="0.01 0.02 0.03" rpy="0.3 0.2 0.1"/><mass value="0.4"/>
+    <inertia ixx="0.001" iyy="0.002" izz="0.0025" ixy="0" ixz="0.0001" iyz="0"/></inertial>"#;
+
+#[test]
+fn side_branches_fold_into_their_chain_body_and_locked_joints_are_noted() {
+    // A bracket bolted to link2 carrying a finger on a prismatic joint (off the chain) and a
+    // camera on a fixed joint under the finger.
+    let branched = arm_with_branch(&format!(
+        r#"<link name="bracket">{MASSIVE}</link>
+        <joint name="bolt" type="fixed"><parent link="link2"/><child link="bracket"/>
+          <origin xyz="0 0.1 0" rpy="0 0 0"/></joint>
+        <link name="finger">{MASSIVE}</link>
+        <joint name="finger_joint" type="prismatic"><parent link="bracket"/><child link="finger"/>
+          <origin xyz="0 0.05 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
+          <limit lower="0" upper="0.04" effort="20" velocity="0.2"/></joint>
+        <link name="camera">{MASSIVE}</link>
+        <joint name="mount" type="fixed"><parent link="finger"/><child link="camera"/>
+          <origin xyz="0 0 0.02" rpy="0 0 0"/></joint>"#
+    ));
+    // The same masses bolted straight to link2 at the composed (translation-only) offsets.
+    let direct = arm_with_branch(&format!(
+        r#"<link name="bracket">{MASSIVE}</link>
+        <joint name="bolt" type="fixed"><parent link="link2"/><child link="bracket"/>
+          <origin xyz="0 0.1 0"/></joint>
+        <link name="finger">{MASSIVE}</link>
+        <joint name="f" type="fixed"><parent link="link2"/><child link="finger"/>
+          <origin xyz="0 0.15 0"/></joint>
+        <link name="camera">{MASSIVE}</link>
+        <joint name="m" type="fixed"><parent link="link2"/><child link="camera"/>
+          <origin xyz="0 0.15 0.02"/></joint>"#
+    ));
+    let bare = arm_with_branch("");
+    let a = load(&branched, Some("link3"));
+    let b = load(&direct, Some("link3"));
+    let plain = load(&bare, Some("link3"));
+    assert_eq!(a.dof(), 3);
+    for k in 0..3 {
+        assert!((a.bodies()[k].mass - b.bodies()[k].mass).abs() < 1e-15);
+        assert!((a.bodies()[k].com - b.bodies()[k].com).norm() < 1e-15);
+        assert!((a.bodies()[k].inertia - b.bodies()[k].inertia).norm() < 1e-15);
+    }
+    // Only link2's body gained the branch's 1.2 kg.
+    assert!((a.bodies()[1].mass - plain.bodies()[1].mass - 1.2).abs() < 1e-12);
+    assert_eq!(a.bodies()[0], plain.bodies()[0]);
+    assert_eq!(a.bodies()[2], plain.bodies()[2]);
+    assert_eq!(a.notes().len(), 1, "{:?}", a.notes());
+    assert!(a.notes()[0].contains("finger_joint") && a.notes()[0].contains("locked at zero"));
+    assert!(b.notes().is_empty());
+    // Without a tip the chain ends at the last movable joint of the longest chain: link3
+    // (three movable joints) beats the finger (three as well, but later in the file).
+    assert_eq!(load(&branched, None).dof(), 3);
+    // With the finger as tip, the prismatic finger joint is on the chain and j3 is locked.
+    let to_finger = load(&branched, Some("camera"));
+    assert_eq!(to_finger.dof(), 3);
+    assert_eq!(to_finger.joints()[2].name, "finger_joint");
+    assert_eq!(to_finger.joints()[2].kind, scriber::JointKind::Prismatic);
+    assert!(to_finger.notes().iter().any(|n| n.contains("`j3`")));
+}
+
+#[test]
+fn continuous_joints_have_no_position_limits() {
+    let text = r#"<robot name="c"><link name="base"/><link name="arm"/>
+      <joint name="spin" type="continuous"><parent link="base"/><child link="arm"/>
+        <axis xyz="0 0 1"/><limit effort="3" velocity="4"/></joint></robot>"#;
+    let model = load(text, None);
+    assert_eq!(model.joints()[0].limits, None);
+    assert_eq!(model.joints()[0].max_torque, Some(3.0));
+    assert_eq!(model.joints()[0].max_velocity, Some(4.0));
+}
+
+/// A chain `base -> a -> b` whose second joint is given by `joint2` (a full `<joint>`).
+fn two_joints(joint2: &str, link_b: &str) -> String {
+    format!(
+        r#"<robot name="bad"><link name="base"/><link name="a"/>{link_b}
+        <joint name="first" type="revolute"><parent link="base"/><child link="a"/>
+          <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+        {joint2}</robot>"#
+    )
+}
+
+fn assert_names(message: &str, parts: &[&str]) {
+    assert!(message.starts_with("test.urdf: "), "{message}");
+    for part in parts {
+        assert!(message.contains(part), "`{part}` missing from: {message}");
+    }
+}
+
+#[test]
+fn unsupported_joint_types_on_the_chain_are_refused() {
+    for kind in ["floating", "planar"] {
+        let text = two_joints(
+            &format!(r#"<joint name="odd" type="{kind}"><parent link="a"/><child link="b"/></joint>"#),
+            "<link name=\"b\"/>",
+        );
+        assert_names(&refusal(&text, Some("b")), &["joint `odd`", "`type`", kind]);
+        // Off the chain (tip before it), it is locked and noted.
+        let model = load(&text, Some("a"));
+        assert!(model.notes()[0].contains("`odd`"), "{:?}", model.notes());
+    }
+    let mimic = two_joints(
+        r#"<joint name="copy" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+           <limit lower="-1" upper="1" effort="1" velocity="1"/><mimic joint="first" multiplier="2"/></joint>"#,
+        "<link name=\"b\"/>",
+    );
+    assert_names(
+        &refusal(&mimic, Some("b")),
+        &["joint `copy`", "`mimic`", "`first`"],
+    );
+}
+
+#[test]
+fn files_that_are_not_trees_are_refused() {
+    let joint = |name: &str, parent: &str, child: &str| {
+        format!(
+            r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>
+            <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+        )
+    };
+    let links = r#"<link name="base"/><link name="a"/><link name="b"/>"#;
+    let two_parents = format!(
+        "<robot name=\"r\">{links}{}{}{}</robot>",
+        joint("j1", "base", "a"),
+        joint("j2", "base", "b"),
+        joint("j3", "a", "b")
+    );
+    assert_names(
+        &refusal(&two_parents, None),
+        &["link `b`", "two parents", "`j2`", "`j3`"],
+    );
+    let several_roots = format!("<robot name=\"r\">{links}{}</robot>", joint("j1", "base", "a"));
+    assert_names(
+        &refusal(&several_roots, None),
+        &["several root links", "`base`", "`b`"],
+    );
+    let cycle = format!(
+        "<robot name=\"r\">{links}{}{}{}</robot>",
+        joint("j1", "base", "a"),
+        joint("j2", "a", "b"),
+        joint("j3", "b", "a")
+    );
+    // `a` has two parents here; a pure cycle has every link a child.
+    assert!(refusal(&cycle, None).contains("two parents"));
+    let pure_cycle = format!(
+        "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/>{}{}</robot>",
+        joint("j1", "a", "b"),
+        joint("j2", "b", "a")
+    );
+    assert_names(&refusal(&pure_cycle, None), &["no root link", "cycle"]);
+    let detached_cycle = format!(
+        "<robot name=\"r\">{links}<link name=\"c\"/>{}{}{}</robot>",
+        joint("j1", "base", "a"),
+        joint("j2", "b", "c"),
+        joint("j3", "c", "b")
+    );
+    assert_names(&refusal(&detached_cycle, None), &["cannot be reached", "cycle"]);
+    let missing_child = format!(
+        "<robot name=\"r\">{links}{}</robot>",
+        joint("j1", "base", "ghost")
+    );
+    assert_names(
+        &refusal(&missing_child, None),
+        &["joint `j1`", "`child link`", "`ghost`"],
+    );
+    let missing_parent = format!("<robot name=\"r\">{links}{}</robot>", joint("j1", "ghost", "a"));
+    assert_names(
+        &refusal(&missing_parent, None),
+        &["joint `j1`", "`parent link`", "`ghost`"],
+    );
+}
+
+#[test]
+fn a_tip_that_does_not_exist_is_refused() {
+    let text = two_joints(
+        r#"<joint name="second" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 1 0"/>
+           <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#,
+        "<link name=\"b\"/>",
+    );
+    assert_eq!(load(&text, None).dof(), 2);
+    assert_names(
+        &refusal(&text, Some("tool0")),
+        &["tip `tool0`", "not a link", "a, b, base"],
+    );
+    assert_names(&refusal(&text, Some("base")), &["tip `base`", "no movable joint"]);
+}
+
+#[test]
+fn non_finite_and_non_physical_numbers_are_refused() {
+    let second = |inner: &str| {
+        format!(r#"<joint name="second" type="revolute"><parent link="a"/><child link="b"/>{inner}</joint>"#)
+    };
+    let limit = r#"<limit lower="-1" upper="1" effort="1" velocity="1"/>"#;
+    let good_axis = r#"<axis xyz="0 1 0"/>"#;
+    let cases: Vec<(String, String, Vec<&str>)> = vec![
+        (
+            second(&format!(r#"<origin xyz="0 nan 0"/>{good_axis}{limit}"#)),
+            "<link name=\"b\"/>".into(),
+            vec!["joint `second`", "`origin xyz`", "finite"],
+        ),
+        (
+            second(&format!(r#"<origin rpy="0 inf 0"/>{good_axis}{limit}"#)),
+            "<link name=\"b\"/>".into(),
+            vec!["joint `second`", "`origin rpy`", "finite"],
+        ),
+        (
+            second(&format!(r#"<axis xyz="0 0 0"/>{limit}"#)),
+            "<link name=\"b\"/>".into(),
+            vec!["joint `second`", "`axis xyz`", "zero"],
+        ),
+        (
+            second(&format!(r#"{good_axis}<limit lower="1" upper="-1" effort="1" velocity="1"/>"#)),
+            "<link name=\"b\"/>".into(),
+            vec!["joint `second`", "`limit lower/upper`", "lower 1 must not exceed upper -1"],
+        ),
+        (
+            second(&format!(r#"{good_axis}<limit lower="-1" upper="1" effort="-5" velocity="1"/>"#)),
+            "<link name=\"b\"/>".into(),
+            vec!["joint `second`", "`limit effort`", ">= 0"],
+        ),
+        (
+            second(&format!("{good_axis}{limit}")),
+            r#"<link name="b"><inertial><mass value="-2"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>"#.into(),
+            vec!["link `b`", "`inertial mass value`", ">= 0"],
+        ),
+        (
+            second(&format!("{good_axis}{limit}")),
+            r#"<link name="b"><inertial><mass value="1"/><inertia ixx="-1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>"#.into(),
+            vec!["link `b`", "`inertial inertia`", "positive semi-definite"],
+        ),
+        (
+            second(&format!("{good_axis}{limit}")),
+            r#"<link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="3" ixy="0" ixz="0" iyz="0"/></inertial></link>"#.into(),
+            vec!["link `b`", "`inertial inertia`", "triangle"],
+        ),
+        (
+            second(&format!("{good_axis}{limit}")),
+            r#"<link name="b"><inertial><origin xyz="0 0 nan"/><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>"#.into(),
+            vec!["link `b`", "`inertial origin xyz`", "finite"],
+        ),
+    ];
+    for (joint, link_b, parts) in cases {
+        let text = two_joints(&joint, &link_b);
+        assert_names(&refusal(&text, Some("b")), &parts);
+    }
+}
+
+#[test]
+fn unreadable_files_name_the_path() {
+    let err = urdf::load(std::path::Path::new("/no/such/arm.urdf"), None).unwrap_err();
+    assert!(matches!(err, Error::Parse { .. }));
+    assert!(err.to_string().contains("/no/such/arm.urdf"), "{err}");
+    let err = urdf::model_from_str("<robot name=\"x\"><link", "broken.urdf", None).unwrap_err();
+    assert!(err.to_string().starts_with("broken.urdf: "), "{err}");
+}
+
+#[test]
+fn a_tool_on_a_urdf_arm_moves_the_tcp_and_adds_its_mass() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/urdf/ur5_robot.urdf");
+    let arm = urdf::load(std::path::Path::new(path), Some("tool0")).unwrap();
+    let tool = scriber::model::dh::DhTool {
+        xyz: [0.0, 0.0, 0.12],
+        rpy: [0.0, 0.0, 0.5],
+        mass: 0.06,
+        com: [0.0, 0.0, -0.06],
+        inertia: [7e-5, 7e-5, 2e-6, 0.0, 0.0, 0.0],
+    };
+    let with_pen = arm.with_tool(&tool).unwrap();
+    let q = [0.3, -1.2, 1.4, -0.5, 0.8, 0.1];
+    let (mut da, mut db) = (Data::new(&arm), Data::new(&with_pen));
+    let flange = *algorithm::forward_kinematics(&arm, &mut da, &q);
+    let pen = *algorithm::forward_kinematics(&with_pen, &mut db, &q);
+    let expected = flange.compose(&Transform::from_xyz_rpy(tool.xyz, tool.rpy));
+    assert!((pen.translation - expected.translation).norm() < 1e-14);
+    assert!((pen.rotation - expected.rotation).norm() < 1e-14);
+    assert!((with_pen.total_mass() - arm.total_mass() - 0.06).abs() < 1e-12);
+    // The pen's weight at its centre of mass, 6 cm out of the flange: the extra gravity
+    // torque is that of a point force at that point (its inertia does not matter at rest).
+    let com_in_base = flange
+        .compose(&Transform::from_xyz_rpy(tool.xyz, tool.rpy))
+        .transform_point(&Vector3::new(0.0, 0.0, -0.06));
+    let g_arm = algorithm::gravity(&arm, &mut da, &q).clone();
+    let g_pen = algorithm::gravity(&with_pen, &mut db, &q).clone();
+    // The point's Jacobian: columns z_i x (p - o_i) for revolute joints.
+    algorithm::forward_kinematics(&arm, &mut da, &q);
+    for i in 0..6 {
+        let frame = da.base_from_joint[i];
+        let axis = frame.rotation.column(2).into_owned();
+        let lever = axis.cross(&(com_in_base - frame.translation));
+        let weight = Vector3::new(0.0, 0.0, -9.81 * 0.06);
+        // Holding torque = -J^T (m g).
+        let expected = -lever.dot(&weight);
+        assert!(
+            (g_pen[i] - g_arm[i] - expected).abs() < 1e-12,
+            "joint {}: {} vs {}",
+            i + 1,
+            g_pen[i] - g_arm[i],
+            expected
+        );
+    }
+    let bad = scriber::model::dh::DhTool { mass: -1.0, ..tool };
+    assert!(arm.with_tool(&bad).unwrap_err().to_string().contains("mass"));
+}
