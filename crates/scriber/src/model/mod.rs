@@ -140,19 +140,63 @@ pub(crate) struct SplitInertia {
 
 impl SplitInertia {
     fn of(inertia: &crate::math::Mat3) -> SplitInertia {
-        let eigen = inertia.symmetric_eigen();
+        let (moments, axes) = symmetric_eigen_3(inertia);
         let mut order = [0, 1, 2];
-        order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
-        let iso = eigen.eigenvalues[order[0]];
-        let part = |k: usize| {
-            eigen.eigenvectors.column(order[k]).into_owned() * (eigen.eigenvalues[order[k]] - iso).sqrt()
-        };
+        order.sort_by(|&i, &j| moments[i].total_cmp(&moments[j]));
+        let iso = moments[order[0]];
+        let part = |k: usize| axes.column(order[k]).into_owned() * (moments[order[k]] - iso).max(0.0).sqrt();
         SplitInertia {
             iso,
             a: part(1),
             b: part(2),
         }
     }
+}
+
+/// Eigenvalues and orthonormal eigenvectors (columns) of a symmetric 3x3 matrix by cyclic
+/// Jacobi rotations, to round-off even for nearly equal eigenvalues (where nalgebra's
+/// `symmetric_eigen` leaves errors of 1e-9 relative in the reconstructed matrix, as for
+/// link 3 of the Panda's URDF).
+fn symmetric_eigen_3(matrix: &crate::math::Mat3) -> ([f64; 3], crate::math::Mat3) {
+    let mut a = *matrix;
+    let mut v = crate::math::Mat3::identity();
+    for _sweep in 0..50 {
+        if a[(0, 1)] == 0.0 && a[(0, 2)] == 0.0 && a[(1, 2)] == 0.0 {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            let apq = a[(p, q)];
+            if apq == 0.0 {
+                continue;
+            }
+            // Below round-off of both diagonal entries: drop it (Numerical Recipes' test).
+            if a[(p, p)].abs() + 100.0 * apq.abs() == a[(p, p)].abs()
+                && a[(q, q)].abs() + 100.0 * apq.abs() == a[(q, q)].abs()
+            {
+                a[(p, q)] = 0.0;
+                a[(q, p)] = 0.0;
+                continue;
+            }
+            let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+            let t = if theta == 0.0 {
+                1.0
+            } else {
+                theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+            };
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            let mut rotation = crate::math::Mat3::identity();
+            rotation[(p, p)] = c;
+            rotation[(q, q)] = c;
+            rotation[(p, q)] = s;
+            rotation[(q, p)] = -s;
+            a = rotation.transpose() * a * rotation;
+            a[(p, q)] = 0.0;
+            a[(q, p)] = 0.0;
+            v *= rotation;
+        }
+    }
+    ([a[(0, 0)], a[(1, 1)], a[(2, 2)]], v)
 }
 
 /// An immutable serial robot: joints, body inertials, TCP and gravity.
@@ -428,5 +472,32 @@ impl Model {
             });
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Mat3;
+
+    #[test]
+    fn split_inertias_rebuild_the_inertia_to_round_off() {
+        // Nearly equal principal moments (the Panda's link 3 from its URDF, in its link
+        // frame) and a general full matrix.
+        let cases = [
+            Inertial::inertia_from_components([0.037242, 0.036155, 0.01083, -0.004761, -0.011396, -0.012805]),
+            Inertial::inertia_from_components([0.041_479, 0.041_501, 0.001_246, 1e-7, -2e-8, 3e-9]),
+            Inertial::inertia_from_components([0.3, 0.2, 0.25, 0.01, -0.02, 0.03]),
+            Mat3::from_diagonal(&Vec3::new(0.1, 0.1, 0.1)),
+        ];
+        for inertia in cases {
+            let s = SplitInertia::of(&inertia);
+            let rebuilt = Mat3::identity() * s.iso + s.a * s.a.transpose() + s.b * s.b.transpose();
+            let error = (rebuilt - inertia).abs().max();
+            assert!(
+                error <= 4.0 * f64::EPSILON * inertia.abs().max(),
+                "{error:e} for {inertia}"
+            );
+        }
     }
 }
