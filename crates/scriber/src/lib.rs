@@ -8,7 +8,7 @@
 //!
 //! - [`spatial`]: rigid transforms and rigid-body inertias.
 //! - [`model`]: the immutable robot [`Model`] (a chain of joint placements, joint axes and
-//!   body inertials), built from DH tables ([`model::dh`]) or robot files
+//!   body inertials), built from DH tables ([`model::dh`]), URDF files ([`model::urdf`]) or robot files
 //!   ([`model::robot_file`]), and the built-in [`model::catalog`]; [`Data`] holds every
 //!   scratch buffer and result, sized once from a model.
 //! - [`algorithm`]: one algorithm a file: forward kinematics, Jacobian, gravity torque,

@@ -201,7 +201,7 @@ fn symmetric_eigen_3(matrix: &crate::math::Mat3) -> ([f64; 3], crate::math::Mat3
 
 /// An immutable serial robot: joints, body inertials, TCP and gravity.
 ///
-/// Build it from a DH table ([`dh::DhRobot::to_model`]), a robot file
+/// Build it from a DH table ([`dh::DhRobot::to_model`]), a URDF file ([`urdf::load`]), a robot file
 /// ([`robot_file::load`]) or the [`catalog`]; evaluate it with the functions of
 /// [`crate::algorithm`] and a [`Data`].
 #[derive(Debug, Clone, PartialEq)]
