@@ -690,3 +690,41 @@ fn a_tool_on_a_urdf_arm_moves_the_tcp_and_adds_its_mass() {
     let bad = scriber::model::dh::DhTool { mass: -1.0, ..tool };
     assert!(arm.with_tool(&bad).unwrap_err().to_string().contains("mass"));
 }
+
+#[test]
+fn scenario_robot_tip_and_tool_keys_build_the_tooled_urdf_model() {
+    use scriber::task::scenario::Scenario;
+    let examples = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
+    let text = "robot = \"urdf/panda.urdf\"\ntip = \"panda_hand_tcp\"\n\
+                [start]\njoints = [0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8]\n\
+                [tool]\nxyz = [0.0, 0.0, 0.1]\nrpy = [0.0, 0.0, 0.3]\nmass = 0.05\ncom = [0.0, 0.0, -0.05]\n";
+    let scenario = Scenario::from_str(text, "pen.toml", examples, "pen").unwrap();
+    let model = &scenario.task.model;
+    let bare = urdf::load(&examples.join("urdf/panda.urdf"), Some("panda_hand_tcp")).unwrap();
+    assert_eq!(model.dof(), 7);
+    let expected = bare
+        .joint_from_tcp()
+        .compose(&Transform::from_xyz_rpy([0.0, 0.0, 0.1], [0.0, 0.0, 0.3]));
+    assert!((model.joint_from_tcp().translation - expected.translation).norm() < 1e-15);
+    assert!((model.joint_from_tcp().rotation - expected.rotation).norm() < 1e-15);
+    assert!((model.total_mass() - bare.total_mass() - 0.05).abs() < 1e-12);
+    // The locked fingers are reported with the scenario's notes.
+    assert!(
+        scenario.notes.iter().any(|n| n.contains("panda_finger_joint1")),
+        "{:?}",
+        scenario.notes
+    );
+    // A tip on a DH robot, an unknown key in [tool] and a missing URDF are errors naming them.
+    let err = Scenario::from_str("robot = \"ur5e\"\ntip = \"tool0\"\n", "s.toml", examples, "s").unwrap_err();
+    assert!(
+        err.to_string().contains("s.toml") && err.to_string().contains("tip"),
+        "{err}"
+    );
+    let err = Scenario::from_str("[tool]\nlength = 0.1\n", "s.toml", examples, "s").unwrap_err();
+    assert!(err.to_string().contains("length"), "{err}");
+    let err = Scenario::from_str("robot = \"urdf/nope.urdf\"\n", "s.toml", examples, "s").unwrap_err();
+    assert!(
+        err.to_string().contains("robot") && err.to_string().contains("nope.urdf"),
+        "{err}"
+    );
+}
