@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Refreshes the JavaScript that scriber's HTML report embeds (crates/scriber-cli/assets/js/)
-# from the npm registry: three.js with its OrbitControls, bundled by esbuild into one
+# from the npm registry: three.js with its OrbitControls and wide lines (LineSegments2), bundled by esbuild into one
 # minified script that defines `window.THREE` (no ES module imports, so it can be inlined),
 # and uPlot's minified IIFE build and stylesheet. Licences and versions are copied beside
 # them. Needs node and npm; building scriber does not (the files are committed and embedded
@@ -25,7 +25,10 @@ trap 'rm -rf "$work"' EXIT
     cat > entry.js <<'JS'
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-window.THREE = Object.assign({ OrbitControls }, THREE);
+import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
+import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
+import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
+window.THREE = Object.assign({ OrbitControls, LineSegments2, LineSegmentsGeometry, LineMaterial }, THREE);
 JS
     # The platform binary directly: npm may skip esbuild's install script.
     esbuild=$(ls node_modules/@esbuild/*/bin/esbuild | head -n 1)
@@ -35,7 +38,7 @@ JS
 
 mkdir -p "$dest"
 {
-    echo "/* three.js $THREE_VERSION with OrbitControls, https://threejs.org, MIT licence (three.LICENSE) */"
+    echo "/* three.js $THREE_VERSION with OrbitControls and LineSegments2, https://threejs.org, MIT licence (three.LICENSE) */"
     cat "$work/three.bundle.min.js"
 } > "$dest/three.min.js"
 cp "$work/node_modules/three/LICENSE" "$dest/three.LICENSE"
@@ -46,7 +49,7 @@ cp "$work/node_modules/three/LICENSE" "$dest/three.LICENSE"
 cp "$work/node_modules/uplot/dist/uPlot.min.css" "$dest/uPlot.min.css"
 cp "$work/node_modules/uplot/LICENSE" "$dest/uPlot.LICENSE"
 cat > "$dest/VERSIONS" <<TXT
-three $THREE_VERSION (bundled with its examples/jsm/controls/OrbitControls.js by esbuild $ESBUILD_VERSION)
+three $THREE_VERSION (bundled with its examples/jsm/controls/OrbitControls.js and examples/jsm/lines/{LineSegments2,LineSegmentsGeometry,LineMaterial}.js by esbuild $ESBUILD_VERSION)
 uplot $UPLOT_VERSION (dist/uPlot.iife.min.js, dist/uPlot.min.css)
 refreshed by scripts/vendor-js.sh
 TXT

@@ -79,6 +79,9 @@ pub struct DrawArgs {
     /// Skip the PNG and SVG plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// Skip report.html, the self-contained page with the 3D replay and interactive plots.
+    #[arg(long)]
+    pub no_report: bool,
     /// Print the summary as JSON on standard output instead of a table.
     #[arg(long)]
     pub json: bool,

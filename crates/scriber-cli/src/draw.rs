@@ -296,6 +296,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let samples = task.schedule.sample_count();
     let mut plots = PlotData::new(samples, task.model.dof());
+    let mut report = (!args.no_report).then(|| crate::report::ReportRecorder::new(&scenario));
     // A progress bar on a terminal for long runs; indicatif hides it when stderr is not one.
     let progress = if args.quiet || args.json || samples < 200_000 {
         indicatif::ProgressBar::hidden()
@@ -328,6 +329,9 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
             }
             let w = task.wall.to_wall(&sample.tcp);
             plots.add(sample, [w[0] * 1e3, w[1] * 1e3]);
+            if let Some(report) = &mut report {
+                report.add(sample);
+            }
             ControlFlow::Continue(())
         })?;
         if let Some(e) = failure {
@@ -352,6 +356,10 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     if !args.no_plots {
         write_plots(&scenario, &plots, &args.out)?;
     }
+    if let Some(report) = report {
+        let page = report.finish(&scenario, &summary);
+        crate::report::write_report(&args.out.join("report.html"), &page)?;
+    }
     if args.json {
         let mut out = std::io::stdout().lock();
         writeln!(out, "{text}")?;
@@ -361,13 +369,14 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     } else if !args.quiet {
         print_summary(&scenario, &summary);
         println!(
-            "wrote {} (trajectory.csv, summary.json{})",
+            "wrote {} (trajectory.csv, summary.json{}{})",
             args.out.display(),
             if args.no_plots {
                 ""
             } else {
                 ", shape.svg/png, torques.svg/png"
-            }
+            },
+            if args.no_report { "" } else { ", report.html" }
         );
     } else {
         for w in &summary.warnings {

@@ -8,6 +8,7 @@ mod draw;
 mod eval;
 mod output;
 mod plot;
+mod report;
 mod robot;
 
 use clap::Parser;
