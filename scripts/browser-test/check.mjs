@@ -4,11 +4,9 @@
 //
 //   node check.mjs [--screenshot OUT.png] REPORT.html [REPORT.html ...]
 import { chromium } from "playwright-core";
-import { mkdtempSync, writeFileSync } from "node:fs";
-import { tmpdir } from "node:os";
-import { join, resolve } from "node:path";
+import { writeFileSync } from "node:fs";
+import { resolve } from "node:path";
 import { pathToFileURL } from "node:url";
-import zlib from "node:zlib";
 
 const args = process.argv.slice(2);
 let screenshotOut = null;
@@ -34,8 +32,8 @@ const browser = await chromium.launch({
 const failures = [];
 const fail = (page, what) => { failures.push(`${page}: ${what}`); console.error(`FAIL ${page}: ${what}`); };
 
-// Decoded PNG pixels are not needed: a blank image compresses to almost nothing, and its
-// raw bytes hold few distinct values. Count distinct colours from the canvas instead.
+// The 3D view's pixels, shrunk: how many distinct colours (a blank view has one or two) and
+// a hash (to see that playing changed the picture).
 async function canvasStats(page) {
   return page.evaluate(() => {
     const c = document.querySelector("#view3d canvas");
@@ -60,7 +58,13 @@ for (const file of pages) {
   page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
   page.on("pageerror", (e) => errors.push(String(e)));
   await page.goto(url + "#t=0", { waitUntil: "load" });
-  await page.waitForFunction(() => window.scriber && window.scriber.ready && window.scriber.frames > 0, null, { timeout: 30000 });
+  try {
+    await page.waitForFunction(() => window.scriber && window.scriber.ready && window.scriber.frames > 0, null, { timeout: 30000 });
+  } catch (e) {
+    fail(file, `the page did not render its replay; console errors: ${errors.join(" | ") || "none"}`);
+    await context.close();
+    continue;
+  }
   const start = await page.evaluate(() => ({ time: scriber.time, hash: scriber.armHash, duration: scriber.duration }));
   const startPixels = await canvasStats(page);
   if (start.time !== 0) fail(file, `#t=0 opened at t = ${start.time}`);
@@ -77,6 +81,18 @@ for (const file of pages) {
   if (played.hash === start.hash) fail(file, "the arm did not move when played");
   if (playedPixels.hash === startPixels.hash) fail(file, "the 3D view did not change when played");
 
+  // Hovering a torque plot moves the arm to the time under the pointer.
+  const plot = page.locator(".plot .u-over").first();
+  await plot.scrollIntoViewIfNeeded();
+  const area = await plot.boundingBox();
+  await page.mouse.move(area.x + area.width * 0.2, area.y + area.height / 2);
+  await page.mouse.move(area.x + area.width * 0.25, area.y + area.height / 2, { steps: 3 });
+  await page.waitForTimeout(200);
+  const hovered = await page.evaluate(() => ({ time: scriber.time, hash: scriber.armHash }));
+  if (Math.abs(hovered.time - played.time) < 1e-9 || hovered.hash === played.hash)
+    fail(file, `hovering a plot did not move the arm (t = ${hovered.time})`);
+  await page.mouse.move(0, 0);
+
   // #t=T opens at T.
   const target = Math.round(start.duration * 0.6 * 100) / 100;
   await page.goto(url + `#t=${target}`, { waitUntil: "load" });
@@ -89,14 +105,16 @@ for (const file of pages) {
   const raw = await page.locator("#view3d").screenshot();
   if (raw.length < 8000 || shot.length < 20000) fail(file, `the screenshot looks blank (${raw.length} bytes)`);
   if (screenshotOut && file === pages[0]) {
-    writeFileSync(screenshotOut, shot);
+    // The replay section: the arm, the wall and the trace, and the drawing beside them.
+    writeFileSync(screenshotOut, await page.locator("section").first().screenshot());
     console.log(`wrote ${screenshotOut}`);
   }
   if (errors.length) fail(file, `console errors: ${errors.join(" | ")}`);
   if (requests.length) fail(file, `network requests: ${requests.join(" ")}`);
-  console.log(`${failures.length ? "checked" : "ok"} ${file}: t ${start.time} -> ${played.time.toFixed(2)} s, arm ${start.hash} -> ${played.hash}, ${playedPixels.colours} colours, #t=${target} -> ${opened}`);
+  console.log(`checked ${file}: played t ${start.time} -> ${played.time.toFixed(2)} s (arm ${start.hash} -> ${played.hash}), ` +
+    `hover -> t ${hovered.time.toFixed(2)} s, ${playedPixels.colours} colours in the 3D view, #t=${target} -> ${opened}, screenshot ${shot.length} bytes`);
   await context.close();
 }
 await browser.close();
-void mkdtempSync; void tmpdir; void join; void zlib;
+console.log(failures.length ? `${failures.length} check(s) failed` : "all browser checks passed");
 process.exit(failures.length ? 1 : 0);

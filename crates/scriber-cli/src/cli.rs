@@ -70,7 +70,7 @@ pub struct EvalArgs {
 pub struct DrawArgs {
     /// Scenario file (TOML). Without it, the founding report's scenario runs.
     pub scenario: Option<PathBuf>,
-    /// Output folder for trajectory.csv, summary.json and the plots.
+    /// Output folder for trajectory.csv, summary.json, the plots and report.html.
     #[arg(long, default_value = "scriber-out")]
     pub out: PathBuf,
     /// Exit with status 1 when a joint limit, a rated torque or reachability is violated.
