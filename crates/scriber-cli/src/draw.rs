@@ -1,4 +1,4 @@
-//! `scriber draw`: run a drawing scenario, write the trajectory, the summary, the plots and the report.
+//! `scriber draw`: run a drawing scenario, write the trajectory, the summary and the plots.
 
 use crate::cli::DrawArgs;
 use crate::output::{write_atomic, write_atomic_with};

@@ -89,4 +89,27 @@ mod tests {
             );
         }
     }
+
+    /// Text from a scenario cannot end the data element early, and the data reads back.
+    #[test]
+    fn data_cannot_break_out_of_its_script_element() {
+        use scriber::task::scenario::Scenario;
+        use scriber::task::simulate::simulate;
+        let mut scenario = Scenario::report();
+        scenario.name = "</script><script>alert(1)</script><!--".into();
+        let mut recorder = ReportRecorder::new(&scenario);
+        let summary = simulate(&scenario.task, |s| {
+            recorder.add(s);
+            std::ops::ControlFlow::Continue(())
+        })
+        .expect("the report scenario runs");
+        let page = render(&recorder.finish(&scenario, &summary)).expect("a page");
+        assert!(!page.contains("alert(1)</script>") && !page.contains("<script><"));
+        let open = r#"<script id="scriber-data" type="application/json">"#;
+        let start = page.find(open).expect("the data element") + open.len();
+        let end = start + page[start..].find("</script>").expect("its end");
+        let data: serde_json::Value = serde_json::from_str(&page[start..end]).expect("JSON");
+        assert_eq!(data["scenario_name"].as_str(), Some(scenario.name.as_str()));
+        assert!(page.contains("<title>scriber: &lt;/script&gt;"));
+    }
 }
