@@ -94,7 +94,7 @@ for (const file of pages) {
   await page.mouse.move(0, 0);
 
   // #t=T opens at T.
-  const target = Math.round(start.duration * 0.6 * 100) / 100;
+  const target = Math.round(start.duration * 0.9 * 100) / 100;
   await page.goto(url + `#t=${target}`, { waitUntil: "load" });
   await page.reload({ waitUntil: "load" });
   await page.waitForFunction(() => window.scriber && window.scriber.ready && window.scriber.frames > 0, null, { timeout: 30000 });
