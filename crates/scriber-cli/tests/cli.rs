@@ -1519,3 +1519,27 @@ fn an_example_report_embeds_its_scenario_and_the_inertial_part() {
         assert!(words.contains(&topic), "{topic} in {words:?}");
     }
 }
+
+#[test]
+fn a_report_lists_each_broken_limit_once_and_keeps_the_other_warnings() {
+    let run = draw_run(&[&path_arg(&fixture("crushing-ur3.toml")), "--quiet"]);
+    let summary = run.summary();
+    let data = report_data(run.text("report.html"));
+    let violations = data["summary"]["violations"].as_array().expect("a list");
+    let warnings = data["summary"]["warnings"].as_array().expect("a list");
+    let all = key(&summary, "warnings").as_array().expect("a list");
+    assert_eq!(
+        violations.len(),
+        key(&summary, "violations").as_array().expect("a list").len()
+    );
+    assert!(!violations.is_empty(), "the crushing scenario breaks ratings");
+    assert_eq!(warnings.len() + violations.len(), all.len());
+    for v in violations {
+        assert!(!warnings.contains(&v["text"]), "{} is listed twice", v["text"]);
+        assert!(
+            all.contains(&v["text"]),
+            "{} is a warning of the summary",
+            v["text"]
+        );
+    }
+}

@@ -354,24 +354,32 @@ pub fn summary_table(scenario: &Scenario, summary: &Summary) -> SummaryTable {
             summary.singular_samples
         ),
     ));
+    let violations: Vec<ViolationRow> = summary
+        .violations
+        .iter()
+        .map(|v| ViolationRow {
+            kind: v.kind.label().to_string(),
+            joint: v.joint,
+            time_s: v.time,
+            limit: v.limit,
+            worst: v.worst,
+            samples: v.samples,
+            text: v.describe(),
+        })
+        .collect();
+    // The summary's warnings repeat every violation in words; the page lists each once.
+    let warnings = summary
+        .warnings
+        .iter()
+        .filter(|w| !violations.iter().any(|v| &v.text == *w))
+        .cloned()
+        .collect();
     SummaryTable {
         samples: summary.samples,
         duration_s: summary.duration,
         joints: rows,
         figures,
-        violations: summary
-            .violations
-            .iter()
-            .map(|v| ViolationRow {
-                kind: v.kind.label().to_string(),
-                joint: v.joint,
-                time_s: v.time,
-                limit: v.limit,
-                worst: v.worst,
-                samples: v.samples,
-                text: v.describe(),
-            })
-            .collect(),
-        warnings: summary.warnings.clone(),
+        violations,
+        warnings,
     }
 }
