@@ -77,7 +77,7 @@ pub struct EvalArgs {
 pub struct DrawArgs {
     /// Scenario file (TOML). Without it, the founding report's scenario runs.
     pub scenario: Option<PathBuf>,
-    /// Output folder for trajectory.csv, summary.json and the plots.
+    /// Output folder for trajectory.csv, summary.json, the plots and report.html.
     #[arg(long, default_value = "scriber-out")]
     pub out: PathBuf,
     /// Exit with status 1 when a joint limit, a speed limit, a rated torque, tracking,
@@ -87,6 +87,9 @@ pub struct DrawArgs {
     /// Skip the PNG and SVG plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// Skip report.html, the self-contained page with the 3D replay and interactive plots.
+    #[arg(long)]
+    pub no_report: bool,
     /// Print the summary as JSON on standard output instead of a table.
     #[arg(long)]
     pub json: bool,

@@ -391,6 +391,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let samples = task.schedule.sample_count();
     let mut plots = PlotData::new(samples, task.model.dof());
+    let mut report = (!args.no_report).then(|| crate::report::ReportRecorder::new(&scenario));
     // A progress bar on a terminal for long runs; indicatif hides it when stderr is not one.
     let progress = if args.quiet || args.json || samples < 200_000 {
         indicatif::ProgressBar::hidden()
@@ -413,6 +414,9 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         }
         let w = task.wall.to_wall(&sample.tcp);
         plots.add(sample, [w[0] * 1e3, w[1] * 1e3]);
+        if let Some(report) = &mut report {
+            report.add(sample);
+        }
     };
     let summary = if args.no_csv {
         // An old trajectory.csv would pass for this run's.
@@ -480,6 +484,10 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     if !args.no_plots {
         write_plots(&scenario, &plots, &args.out)?;
     }
+    if let Some(report) = report {
+        let page = report.finish(&scenario, &summary);
+        crate::report::write_report(&args.out.join("report.html"), &page)?;
+    }
     if args.json {
         let mut out = std::io::stdout().lock();
         writeln!(out, "{text}")?;
@@ -489,14 +497,15 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     } else if !args.quiet {
         print_summary(&scenario, &summary);
         println!(
-            "wrote {} ({}summary.json{})",
+            "wrote {} ({}summary.json{}{})",
             args.out.display(),
             if args.no_csv { "" } else { "trajectory.csv, " },
             if args.no_plots {
                 ""
             } else {
                 ", shape.svg/png, torques.svg/png"
-            }
+            },
+            if args.no_report { "" } else { ", report.html" }
         );
     } else {
         for w in &summary.warnings {
