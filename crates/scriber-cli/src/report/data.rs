@@ -22,10 +22,11 @@ pub struct ReportData {
     pub scenario: Vec<(String, String)>,
     /// The summary table and the checks.
     pub summary: SummaryTable,
-    /// A one-line verdict, once the library gives one (not yet: the page then derives its
-    /// headline from the violations).
+    /// The verdict's headline ([`scriber::task::verdict::Verdict`]); without one the page
+    /// derives its headline from the violations.
     pub verdict: Option<String>,
-    /// Force headroom rows, once the library computes them.
+    /// The verdict's other lines as `(item, value)` rows: limiting joint, first violations,
+    /// force headroom, closest link to the wall.
     pub headroom: Option<Vec<(String, String)>>,
     /// Number of strokes of the drawing, once drawings have several.
     pub strokes: Option<usize>,

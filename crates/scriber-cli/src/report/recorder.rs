@@ -250,14 +250,24 @@ impl ReportRecorder {
         let joint_points = (0..task.model.dof())
             .map(|j| keep.iter().rposition(|&k| k <= 1 + 2 * j).unwrap_or(0))
             .collect();
+        let verdict_lines = scriber::task::verdict::Verdict::of(summary).lines(summary);
         ReportData {
             scriber_version: env!("CARGO_PKG_VERSION"),
             scenario_name: scenario.name.clone(),
             robot: task.model.name().to_string(),
             scenario: super::data::describe_scenario(scenario),
             summary: super::data::summary_table(scenario, summary),
-            verdict: None,
-            headroom: None,
+            verdict: verdict_lines
+                .first()
+                .map(|line| line.trim_start_matches("verdict: ").to_string()),
+            headroom: Some(
+                verdict_lines
+                    .iter()
+                    .skip(1)
+                    .filter_map(|line| line.trim().split_once(": "))
+                    .map(|(key, value)| (key.to_string(), value.to_string()))
+                    .collect(),
+            ),
             strokes: None,
             torques: TorqueSeries {
                 time: self.torques.time.iter().map(|&t| round_sig(t)).collect(),
