@@ -36,7 +36,7 @@ pub fn mass_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a MatN
     // 2. Tip to base: the composite inertia of the subtree beyond joint i about the base
     //    origin (mass, first moment, inertia), and the force it exerts moving with joint
     //    i's unit motion, `f_i = I^c_i S_i`.
-    let forces = &mut data.force[..n];
+    let forces = &mut data.force_six[..n];
     let mut mass = 0.0;
     let mut moment = Vec3::zeros();
     let mut inertia = Sym3::default();
@@ -47,32 +47,66 @@ pub fn mass_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a MatN
         for (sum, part) in inertia.0.iter_mut().zip(body_inertia) {
             *sum += part;
         }
-        let (s_lin, s_ang) = motions[i];
-        forces[i] = (
-            s_lin * mass + s_ang.cross(&moment),
-            inertia.mul(&s_ang) + moment.cross(&s_lin),
-        );
+        let (s_lin, s_ang) = split(&motions[i]);
+        let f_lin = s_lin * mass + s_ang.cross(&moment);
+        let f_ang = inertia.mul(&s_ang) + moment.cross(&s_lin);
+        forces[i] = [f_lin.x, f_lin.y, f_lin.z, f_ang.x, f_ang.y, f_ang.z];
     }
     // 3. M_ji = M_ij = S_j . f_i for j <= i.
-    let matrix = &mut data.mass_matrix;
-    for (i, (f_lin, f_ang)) in forces.iter().enumerate() {
-        for (j, (t_lin, t_ang)) in motions[..=i].iter().enumerate() {
-            let value = t_lin.dot(f_lin) + t_ang.dot(f_ang);
-            matrix[(j, i)] = value;
-            matrix[(i, j)] = value;
+    //    Column-major storage: `(j, i)` at `i n + j`.
+    let matrix = data.mass_matrix.as_mut_slice();
+    for (i, force) in forces.iter().enumerate() {
+        // A copy, so that it stays in registers across the stores.
+        let force = *force;
+        for (j, motion) in motions[..=i].iter().enumerate() {
+            let value = dot6(motion, &force);
+            matrix[i * n + j] = value;
+            matrix[j * n + i] = value;
         }
     }
     &data.mass_matrix
 }
 
+/// `[lin; ang]` of a six-vector.
+#[inline(always)]
+fn split(six: &[f64; 6]) -> (Vec3, Vec3) {
+    (
+        Vec3::new(six[0], six[1], six[2]),
+        Vec3::new(six[3], six[4], six[5]),
+    )
+}
+
+/// `a . b` of two six-vectors, as three products of packed pairs.
+#[inline(always)]
+fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use core::arch::x86_64::{_mm_add_pd, _mm_add_sd, _mm_cvtsd_f64, _mm_loadu_pd};
+        use core::arch::x86_64::{_mm_mul_pd, _mm_unpackhi_pd};
+        // SAFETY: SSE2 is part of the x86-64 baseline, and each unaligned load reads two of
+        // the six values.
+        unsafe {
+            let product = |k: usize| _mm_mul_pd(_mm_loadu_pd(a[k..].as_ptr()), _mm_loadu_pd(b[k..].as_ptr()));
+            let sum = _mm_add_pd(_mm_add_pd(product(0), product(2)), product(4));
+            _mm_cvtsd_f64(_mm_add_sd(sum, _mm_unpackhi_pd(sum, sum)))
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let sum = |l: usize| a[l] * b[l] + a[l + 2] * b[l + 2] + a[l + 4] * b[l + 4];
+        sum(0) + sum(1)
+    }
+}
+
 /// Unit motion of a joint about the base origin, base axes: `[o x z; z]` or `[z; 0]`.
 #[inline(always)]
-fn joint_motion(kind: JointKind, frame: &Transform) -> (Vec3, Vec3) {
+fn joint_motion(kind: JointKind, frame: &Transform) -> [f64; 6] {
     let z = frame.z_axis();
-    match kind {
+    let (lin, ang) = match kind {
         JointKind::Revolute => (frame.translation.cross(&z), z),
         JointKind::Prismatic => (z, Vec3::zeros()),
-    }
+    };
+    [lin.x, lin.y, lin.z, ang.x, ang.y, ang.z]
 }
 
 /// A symmetric 3x3 matrix by its upper triangle `[xx, yy, zz, xy, xz, yz]`: the composite
@@ -130,7 +164,7 @@ mod tests {
     fn plain_mass_matrix(model: &Model, data: &mut Data, q: &[f64]) -> MatN {
         joint_placements(model, data, q);
         let n = model.dof();
-        let motion = |i: usize| joint_motion(model.joints()[i].kind, &data.base_from_joint[i]);
+        let motion = |i: usize| split(&joint_motion(model.joints()[i].kind, &data.base_from_joint[i]));
         let mut m = MatN::zeros(n, n);
         for i in 0..n {
             let (mut mass, mut moment, mut inertia) = (0.0, Vec3::zeros(), Mat3::zeros());
@@ -152,6 +186,55 @@ mod tests {
             }
         }
         m
+    }
+
+    /// `M = sum_k J_k^T diag(m_k E, R_k I_k R_k^T) J_k`: the kinetic energy of every body
+    /// from its centre-of-mass Jacobian, no composite inertias involved.
+    fn brute_force_mass_matrix(model: &Model, q: &[f64]) -> MatN {
+        let mut data = Data::new(model);
+        crate::algorithm::forward_kinematics(model, &mut data, q);
+        let n = model.dof();
+        let mut m = MatN::zeros(n, n);
+        for (k, body) in model.bodies().iter().enumerate() {
+            let frame = &data.base_from_joint[k];
+            let c = frame.transform_point(&body.com);
+            let inertia = frame.rotation * body.inertia * frame.rotation.transpose();
+            let mut jv = nalgebra::Matrix3xX::<f64>::zeros(n);
+            let mut jw = nalgebra::Matrix3xX::<f64>::zeros(n);
+            for j in 0..=k {
+                let (o, z) = (
+                    data.base_from_joint[j].translation,
+                    data.base_from_joint[j].z_axis(),
+                );
+                match model.joints()[j].kind {
+                    JointKind::Revolute => {
+                        jv.set_column(j, &z.cross(&(c - o)));
+                        jw.set_column(j, &z);
+                    }
+                    JointKind::Prismatic => jv.set_column(j, &z),
+                }
+            }
+            m += jv.transpose() * &jv * body.mass + jw.transpose() * inertia * &jw;
+        }
+        m
+    }
+
+    #[test]
+    fn mass_matrix_of_general_rotations_equals_the_sum_over_bodies() {
+        let model = general_model();
+        // The case URDF models take: placements that are no pure rotation about x or z.
+        let general = crate::model::FixedRotation::General;
+        assert!(model.parent_rotations().iter().filter(|&&r| r == general).count() >= 2);
+        let mut data = Data::new(&model);
+        for q in [
+            [0.4, 0.15, -1.3, 2.2],
+            [-2.0, -0.3, 0.7, 0.0],
+            [3.0, 0.5, 1.9, -2.7],
+        ] {
+            let want = brute_force_mass_matrix(&model, &q);
+            let got = mass_matrix(&model, &mut data, &q);
+            assert!((got - &want).norm() < 1e-13 * want.norm(), "{got} vs {want}");
+        }
     }
 
     #[test]

@@ -33,7 +33,9 @@ pub struct Data {
     /// Body forces (RNEA); `I^c_i S_i` (CRBA).
     pub(crate) force: Vec<(Vec3, Vec3)>,
     /// Unit joint motions `[lin; ang]` about the base origin (CRBA).
-    pub(crate) motion: Vec<(Vec3, Vec3)>,
+    pub(crate) motion: Vec<[f64; 6]>,
+    /// `I^c_i S_i`, `[lin; ang]` (CRBA).
+    pub(crate) force_six: Vec<[f64; 6]>,
     /// Each body's first moment and inertia `[xx, yy, zz, xy, xz, yz]` about the base
     /// origin (CRBA).
     pub(crate) body_moment: Vec<(Vec3, [f64; 6])>,
@@ -55,7 +57,8 @@ impl Data {
             mass_matrix: MatN::zeros(n, n),
             parent_from_joint: vec![Transform::identity(); n],
             force: vec![zero; n],
-            motion: vec![zero; n],
+            motion: vec![[0.0; 6]; n],
+            force_six: vec![[0.0; 6]; n],
             body_moment: vec![(Vec3::zeros(), [0.0; 6]); n],
         }
     }
