@@ -14,6 +14,7 @@ pub mod catalog;
 mod data;
 pub mod dh;
 pub mod robot_file;
+pub mod urdf;
 
 pub use data::Data;
 
@@ -139,13 +140,11 @@ pub(crate) struct SplitInertia {
 
 impl SplitInertia {
     fn of(inertia: &crate::math::Mat3) -> SplitInertia {
-        let eigen = inertia.symmetric_eigen();
+        let (moments, axes) = symmetric_eigen_3(inertia);
         let mut order = [0, 1, 2];
-        order.sort_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j]));
-        let iso = eigen.eigenvalues[order[0]];
-        let part = |k: usize| {
-            eigen.eigenvectors.column(order[k]).into_owned() * (eigen.eigenvalues[order[k]] - iso).sqrt()
-        };
+        order.sort_by(|&i, &j| moments[i].total_cmp(&moments[j]));
+        let iso = moments[order[0]];
+        let part = |k: usize| axes.column(order[k]).into_owned() * (moments[order[k]] - iso).max(0.0).sqrt();
         SplitInertia {
             iso,
             a: part(1),
@@ -154,9 +153,55 @@ impl SplitInertia {
     }
 }
 
+/// Eigenvalues and orthonormal eigenvectors (columns) of a symmetric 3x3 matrix by cyclic
+/// Jacobi rotations, to round-off even for nearly equal eigenvalues (where nalgebra's
+/// `symmetric_eigen` leaves errors of 1e-9 relative in the reconstructed matrix, as for
+/// link 3 of the Panda's URDF).
+fn symmetric_eigen_3(matrix: &crate::math::Mat3) -> ([f64; 3], crate::math::Mat3) {
+    let mut a = *matrix;
+    let mut v = crate::math::Mat3::identity();
+    for _sweep in 0..50 {
+        if a[(0, 1)] == 0.0 && a[(0, 2)] == 0.0 && a[(1, 2)] == 0.0 {
+            break;
+        }
+        for (p, q) in [(0, 1), (0, 2), (1, 2)] {
+            let apq = a[(p, q)];
+            if apq == 0.0 {
+                continue;
+            }
+            // Below round-off of both diagonal entries: drop it (Numerical Recipes' test).
+            if a[(p, p)].abs() + 100.0 * apq.abs() == a[(p, p)].abs()
+                && a[(q, q)].abs() + 100.0 * apq.abs() == a[(q, q)].abs()
+            {
+                a[(p, q)] = 0.0;
+                a[(q, p)] = 0.0;
+                continue;
+            }
+            let theta = (a[(q, q)] - a[(p, p)]) / (2.0 * apq);
+            let t = if theta == 0.0 {
+                1.0
+            } else {
+                theta.signum() / (theta.abs() + (theta * theta + 1.0).sqrt())
+            };
+            let c = 1.0 / (t * t + 1.0).sqrt();
+            let s = t * c;
+            let mut rotation = crate::math::Mat3::identity();
+            rotation[(p, p)] = c;
+            rotation[(q, q)] = c;
+            rotation[(p, q)] = s;
+            rotation[(q, p)] = -s;
+            a = rotation.transpose() * a * rotation;
+            a[(p, q)] = 0.0;
+            a[(q, p)] = 0.0;
+            v *= rotation;
+        }
+    }
+    ([a[(0, 0)], a[(1, 1)], a[(2, 2)]], v)
+}
+
 /// An immutable serial robot: joints, body inertials, TCP and gravity.
 ///
-/// Build it from a DH table ([`dh::DhRobot::to_model`]), a robot file
+/// Build it from a DH table ([`dh::DhRobot::to_model`]), a URDF file ([`urdf::load`]), a robot file
 /// ([`robot_file::load`]) or the [`catalog`]; evaluate it with the functions of
 /// [`crate::algorithm`] and a [`Data`].
 #[derive(Debug, Clone, PartialEq)]
@@ -167,6 +212,8 @@ pub struct Model {
     joint_from_tcp: Transform,
     gravity: Vec3,
     description: Option<dh::DhRobot>,
+    /// What the loader simplified (locked joints, folded links), for the user.
+    notes: Vec<String>,
     /// One a joint, derived from `joints` and `joint_from_tcp`.
     link_frames: Vec<LinkFrame>,
     /// The shape of each `parent_from_joint` rotation.
@@ -287,6 +334,7 @@ impl Model {
             joint_from_tcp,
             gravity,
             description: None,
+            notes: Vec::new(),
             link_frames,
             parent_rotations,
             tcp_rotation,
@@ -298,6 +346,64 @@ impl Model {
     pub(crate) fn with_description(mut self, description: dh::DhRobot) -> Model {
         self.description = Some(description);
         self
+    }
+
+    /// Attaches notes on what the loader simplified.
+    pub(crate) fn with_notes(mut self, notes: Vec<String>) -> Model {
+        self.notes = notes;
+        self
+    }
+
+    /// What the loader simplified to build this model (for a URDF: movable joints off the
+    /// chain locked at zero), one sentence each; empty for DH models.
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+
+    /// This model with a tool fixed to its TCP: the new TCP is placed in the current TCP
+    /// frame by `tool.xyz` then `tool.rpy` (`Rz(yaw) Ry(pitch) Rx(roll)`), and the tool's
+    /// mass joins the last body. The tool's `com` and `inertia` (about its centre of mass)
+    /// are in the **tool frame**, the new TCP frame.
+    ///
+    /// # Errors
+    /// [`Error::InvalidTool`] naming the field of a non-finite or impossible value.
+    pub fn with_tool(&self, tool: &dh::DhTool) -> Result<Model> {
+        let bad = |field: &'static str, problem: String| Error::InvalidTool { field, problem };
+        if tool.xyz.iter().any(|x| !x.is_finite()) {
+            return Err(bad("xyz", "must be three finite numbers, m".into()));
+        }
+        if tool.rpy.iter().any(|x| !x.is_finite()) {
+            return Err(bad("rpy", "must be three finite numbers, rad".into()));
+        }
+        let in_tool = Inertial {
+            mass: tool.mass,
+            com: Vec3::from(tool.com),
+            inertia: Inertial::inertia_from_components(tool.inertia),
+        };
+        in_tool.check().map_err(|(field, problem)| bad(field, problem))?;
+        let joint_from_tcp = self
+            .joint_from_tcp
+            .compose(&Transform::from_xyz_rpy(tool.xyz, tool.rpy));
+        let mut bodies = self.bodies.clone();
+        let last = bodies.len() - 1;
+        bodies[last] = bodies[last].combined(&in_tool.transformed(&joint_from_tcp));
+        let mut model = Model::new(
+            self.name.clone(),
+            self.joints.clone(),
+            bodies,
+            joint_from_tcp,
+            self.gravity,
+        )?
+        .with_notes(self.notes.clone());
+        // A DH description without a tool still describes the model with this one.
+        if let Some(description) = &self.description {
+            if description.tool.is_none() {
+                let mut description = description.clone();
+                description.tool = Some(tool.clone());
+                model = model.with_description(description);
+            }
+        }
+        Ok(model)
     }
 
     /// The model's name.
@@ -366,5 +472,32 @@ impl Model {
             });
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Mat3;
+
+    #[test]
+    fn split_inertias_rebuild_the_inertia_to_round_off() {
+        // Nearly equal principal moments (the Panda's link 3 from its URDF, in its link
+        // frame) and a general full matrix.
+        let cases = [
+            Inertial::inertia_from_components([0.037242, 0.036155, 0.01083, -0.004761, -0.011396, -0.012805]),
+            Inertial::inertia_from_components([0.041_479, 0.041_501, 0.001_246, 1e-7, -2e-8, 3e-9]),
+            Inertial::inertia_from_components([0.3, 0.2, 0.25, 0.01, -0.02, 0.03]),
+            Mat3::from_diagonal(&Vec3::new(0.1, 0.1, 0.1)),
+        ];
+        for inertia in cases {
+            let s = SplitInertia::of(&inertia);
+            let rebuilt = Mat3::identity() * s.iso + s.a * s.a.transpose() + s.b * s.b.transpose();
+            let error = (rebuilt - inertia).abs().max();
+            assert!(
+                error <= 4.0 * f64::EPSILON * inertia.abs().max(),
+                "{error:e} for {inertia}"
+            );
+        }
     }
 }
