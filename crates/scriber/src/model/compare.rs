@@ -1,0 +1,982 @@
+//! Are two models the same robot? ([`compare`], behind `scriber robot compare A B`.)
+//!
+//! A DH table and a URDF of the same arm rarely agree frame for frame: the URDF's base may be
+//! turned half a turn about z, its flange frame may be rotated, a joint's zero may sit
+//! elsewhere, an axis may point the other way, lengths may be in millimetres. The comparison
+//! separates what is only a different choice of frames from what is a different robot:
+//!
+//! 1. **Raw difference**: the largest distance between the two TCPs and the largest angle
+//!    between their orientations, over random joint positions inside both models' limits.
+//! 2. **Alignment**: the fixed base transform `T_base` (B's base in A's base frame) and tool
+//!    transform `T_tool` (A's TCP in B's TCP frame) that best satisfy
+//!    `T_base FK_B(q) T_tool = FK_A(q)`, and the residual after them. A residual at
+//!    round-off means the two chains are the same up to where their base and TCP frames sit.
+//!    The fit is a closed-form guess (rotations from the relative motions between samples,
+//!    in which the tool cancels; translations by linear least squares) refined by
+//!    Levenberg-Marquardt on SE(3) x SE(3); it minimises the sum over samples of the squared
+//!    position error (m) plus the squared orientation error (rad), one radian weighing as
+//!    one metre.
+//! 3. **Hints**: the same fit with one more unknown each: a constant offset on joint `i`
+//!    (`q_B,i = q_i + offset`), a flipped axis on joint `i` (`q_B,i = offset - q_i`) and a
+//!    uniform length scale of B (`p_B -> s p_B`, which a mm-vs-m mix-up makes 1000 or
+//!    0.001). A hint is reported when its fit leaves less than a quarter of the aligned
+//!    residual.
+//! 4. **Inertials**: total and per-body mass, and each body's centre of mass and rotational
+//!    inertia about it, in A's base frame at `q = 0` (B's mapped through `T_base`): body
+//!    frames differ between descriptions, so their own numbers cannot be compared directly.
+//!
+//! Joint positions are sampled uniformly in the intersection of both models' limits
+//! (`[-pi, pi]` rad for a revolute joint without limits, `[-0.2, 0.2]` m for a prismatic
+//! one), from a seeded generator so that a run can be repeated.
+
+use crate::algorithm::forward_kinematics;
+use crate::error::{Error, Result};
+use crate::math::{Mat3, MatN, Vec3, VecN};
+use crate::model::{Data, JointKind, Model};
+use crate::spatial::{Inertial, Transform};
+use nalgebra::Rotation3;
+use serde::Serialize;
+
+/// How [`compare`] samples joint positions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CompareOptions {
+    /// Random joint positions to compare at (at least 2).
+    pub samples: usize,
+    /// Seed of the generator that draws them.
+    pub seed: u64,
+}
+
+impl Default for CompareOptions {
+    fn default() -> Self {
+        CompareOptions {
+            samples: 200,
+            seed: 1,
+        }
+    }
+}
+
+/// Everything [`compare`] found. Lengths in m, angles in rad, masses in kg, inertias in
+/// kg m^2; joints and bodies are numbered from 1.
+#[derive(Debug, Clone, Serialize)]
+pub struct Comparison {
+    /// Model A's name.
+    pub a: String,
+    /// Model B's name.
+    pub b: String,
+    /// Number of joints of both.
+    pub joints: usize,
+    /// Number of random joint positions compared.
+    pub samples: usize,
+    /// Seed of the generator that drew them.
+    pub seed: u64,
+    /// The range each joint was sampled in, `[lower, upper]` (rad or m).
+    pub sampled_ranges: Vec<[f64; 2]>,
+    /// `FK_A(q)` against `FK_B(q)`, frames as they are.
+    pub raw: PoseDifference,
+    /// The best fixed base and tool transforms, and what they leave.
+    pub alignment: Alignment,
+    /// What the remaining difference looks like, if anything.
+    pub hints: Vec<Hint>,
+    /// Masses and inertias.
+    pub inertials: InertialComparison,
+}
+
+/// TCP differences over the samples.
+#[derive(Debug, Clone, Serialize)]
+pub struct PoseDifference {
+    /// Largest distance between the TCP positions, m.
+    pub max_position_m: f64,
+    /// Root mean square of those distances, m.
+    pub rms_position_m: f64,
+    /// Largest angle between the TCP orientations (of the rotation taking one to the other),
+    /// rad.
+    pub max_orientation_rad: f64,
+    /// Root mean square of those angles, rad.
+    pub rms_orientation_rad: f64,
+    /// The joint positions of the largest position difference (rad or m).
+    pub worst_q: Vec<f64>,
+}
+
+/// A fixed placement: translation `xyz` (m), then rotation `Rz(yaw) Ry(pitch) Rx(roll)`
+/// (`rpy`, rad), as in robot files and URDF.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Placement {
+    /// Translation, m.
+    pub xyz: [f64; 3],
+    /// Roll, pitch, yaw, rad.
+    pub rpy: [f64; 3],
+    /// The rotation's angle about its axis, rad.
+    pub angle_rad: f64,
+}
+
+impl Placement {
+    fn of(t: &Transform) -> Placement {
+        let r = Rotation3::from_matrix_unchecked(t.rotation);
+        let (roll, pitch, yaw) = r.euler_angles();
+        Placement {
+            xyz: t.translation.into(),
+            rpy: [roll, pitch, yaw],
+            angle_rad: log(&t.rotation).norm(),
+        }
+    }
+}
+
+/// The alignment `T_base FK_B(q) T_tool ~ FK_A(q)`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Alignment {
+    /// `T_base`: B's base frame in A's base frame.
+    pub base: Placement,
+    /// `T_tool`: A's TCP frame in B's TCP frame.
+    pub tool: Placement,
+    /// `T_base FK_B(q) T_tool` against `FK_A(q)`.
+    pub residual: PoseDifference,
+}
+
+/// One explanation of a difference the alignment leaves.
+#[derive(Debug, Clone, Serialize)]
+pub struct Hint {
+    /// `joint_offset`, `flipped_axis` or `length_scale`.
+    pub kind: &'static str,
+    /// The joint (from 1), for `joint_offset` and `flipped_axis`.
+    pub joint: Option<usize>,
+    /// The fitted value: the offset (rad or m; `q_B = q_A + offset`, or `offset - q_A` for a
+    /// flipped axis), or the scale `s` of B's lengths (`p_B -> s p_B` matches A).
+    pub value: f64,
+    /// The residual with this hint applied (and base and tool refitted).
+    pub residual: PoseDifference,
+    /// What it means, in words.
+    pub message: String,
+}
+
+/// Masses and inertias of A and B.
+#[derive(Debug, Clone, Serialize)]
+pub struct InertialComparison {
+    /// Total mass of A (tool included), kg.
+    pub total_mass_a_kg: f64,
+    /// Total mass of B (tool included), kg.
+    pub total_mass_b_kg: f64,
+    /// Gravity of A in A's base frame, m/s^2.
+    pub gravity_a: [f64; 3],
+    /// Gravity of B in A's base frame (through `T_base`), m/s^2.
+    pub gravity_b: [f64; 3],
+    /// Body by body, base to tip.
+    pub bodies: Vec<BodyDifference>,
+}
+
+/// One body of A and of B at `q = 0`, in A's base frame (B's through `T_base`).
+#[derive(Debug, Clone, Serialize)]
+pub struct BodyDifference {
+    /// The body (from 1): the body that joint `body` moves.
+    pub body: usize,
+    /// A's mass, kg.
+    pub mass_a_kg: f64,
+    /// B's mass, kg.
+    pub mass_b_kg: f64,
+    /// A's centre of mass, m.
+    pub com_a_m: [f64; 3],
+    /// B's centre of mass, m.
+    pub com_b_m: [f64; 3],
+    /// Distance between the two, m.
+    pub com_distance_m: f64,
+    /// A's inertia about its centre of mass, `[ixx, iyy, izz, ixy, ixz, iyz]`, kg m^2.
+    pub inertia_a_kg_m2: [f64; 6],
+    /// B's, the same way.
+    pub inertia_b_kg_m2: [f64; 6],
+    /// Largest principal value of the difference, `|I_A - I_B|_2`, kg m^2.
+    pub inertia_difference_kg_m2: f64,
+}
+
+/// Compares model `a` with model `b` (see the [module docs](self)).
+///
+/// # Errors
+/// [`Error::InvalidModel`] if the models have different numbers of joints, a joint of
+/// different kinds, or fewer than 2 samples are asked for; [`Error::InvalidJoint`] if a
+/// joint's limits in A and B do not overlap.
+pub fn compare(a: &Model, b: &Model, options: &CompareOptions) -> Result<Comparison> {
+    let n = a.dof();
+    if b.dof() != n {
+        return Err(Error::InvalidModel {
+            field: "joints",
+            problem: format!(
+                "differ in number: `{}` has {n}, `{}` has {}; compare needs models with the same number of joints",
+                a.name(),
+                b.name(),
+                b.dof()
+            ),
+        });
+    }
+    if options.samples < 2 {
+        return Err(Error::InvalidModel {
+            field: "samples",
+            problem: format!("must be at least 2, got {}", options.samples),
+        });
+    }
+    let ranges = sampled_ranges(a, b)?;
+    let mut rng = SplitMix64(options.seed);
+    let qs: Vec<Vec<f64>> = (0..options.samples)
+        .map(|_| {
+            ranges
+                .iter()
+                .map(|[lo, hi]| lo + (hi - lo) * rng.unit())
+                .collect()
+        })
+        .collect();
+    let mut data_a = Data::new(a);
+    let targets: Vec<Transform> = qs
+        .iter()
+        .map(|q| *forward_kinematics(a, &mut data_a, q))
+        .collect();
+    let fitter = Fitter {
+        model: b,
+        qs: &qs,
+        targets: &targets,
+    };
+    let plain = fitter.poses(&Variant::Plain, 0.0);
+    let identity = Transform::identity();
+    let raw = difference(&qs, &targets, &plain, &identity, &identity);
+    let aligned = fitter.fit(&Variant::Plain, None);
+    let hints = fitter.hints(&aligned);
+    let inertials = compare_inertials(a, b, &aligned.base);
+    Ok(Comparison {
+        a: a.name().to_string(),
+        b: b.name().to_string(),
+        joints: n,
+        samples: options.samples,
+        seed: options.seed,
+        sampled_ranges: ranges,
+        raw,
+        alignment: Alignment {
+            base: Placement::of(&aligned.base),
+            tool: Placement::of(&aligned.tool),
+            residual: aligned.residual,
+        },
+        hints,
+        inertials,
+    })
+}
+
+/// The intersection of both models' limits, joint by joint.
+fn sampled_ranges(a: &Model, b: &Model) -> Result<Vec<[f64; 2]>> {
+    a.joints()
+        .iter()
+        .zip(b.joints())
+        .enumerate()
+        .map(|(i, (ja, jb))| {
+            if ja.kind != jb.kind {
+                return Err(Error::InvalidModel {
+                    field: "joints",
+                    problem: format!(
+                        "differ in kind: joint {} is {:?} in `{}` but {:?} in `{}`",
+                        i + 1,
+                        ja.kind,
+                        a.name(),
+                        jb.kind,
+                        b.name()
+                    ),
+                });
+            }
+            let default = match ja.kind {
+                JointKind::Revolute => [-std::f64::consts::PI, std::f64::consts::PI],
+                JointKind::Prismatic => [-0.2, 0.2],
+            };
+            let [lo_a, hi_a] = ja.limits.unwrap_or(default);
+            let [lo_b, hi_b] = jb.limits.unwrap_or(default);
+            let (lo, hi) = (lo_a.max(lo_b), hi_a.min(hi_b));
+            if lo > hi {
+                return Err(Error::InvalidJoint {
+                    joint: i + 1,
+                    field: "limits",
+                    problem: format!(
+                        "do not overlap: [{lo_a}, {hi_a}] in `{}`, [{lo_b}, {hi_b}] in `{}`",
+                        a.name(),
+                        b.name()
+                    ),
+                });
+            }
+            Ok([lo, hi])
+        })
+        .collect()
+}
+
+/// SplitMix64 (Steele, Lea, Flood 2014): a few lines, and the same numbers for a seed on
+/// every platform and every version of scriber, which a comparison that users repeat needs.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, 1)`, 53 random bits.
+    fn unit(&mut self) -> f64 {
+        (self.next() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// The rotation vector (axis times angle, rad) of a rotation matrix: the angle by `atan2`
+/// of its sine and cosine parts (no `acos` of a trace that round-off pushed past 3), the
+/// axis near a half turn from the symmetric part.
+fn log(r: &Mat3) -> Vec3 {
+    let sine_axis = Vec3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) * 0.5;
+    let cosine = ((r.trace() - 1.0) * 0.5).clamp(-1.0, 1.0);
+    let sine = sine_axis.norm();
+    let angle = sine.atan2(cosine);
+    if cosine > -0.9 {
+        return if sine > 0.0 {
+            sine_axis * (angle / sine)
+        } else {
+            Vec3::zeros()
+        };
+    }
+    // (R + R^T) / 2 - cos E = (1 - cos) a a^T: the axis from its largest column.
+    let outer = (r + r.transpose()) * 0.5 - Mat3::identity() * cosine;
+    let k = (0..3)
+        .max_by(|&i, &j| outer[(i, i)].total_cmp(&outer[(j, j)]))
+        .unwrap_or(0);
+    let mut axis = outer.column(k) / outer[(k, k)].max(f64::MIN_POSITIVE).sqrt();
+    axis /= axis.norm();
+    if axis.dot(&sine_axis) < 0.0 {
+        axis = -axis;
+    }
+    axis * angle
+}
+
+/// The rotation of a rotation vector.
+fn exp(w: &Vec3) -> Mat3 {
+    *Rotation3::new(*w).matrix()
+}
+
+/// The rotation nearest to `m` (Frobenius), by SVD.
+fn nearest_rotation(m: &Mat3) -> Mat3 {
+    let svd = m.svd(true, true);
+    let (u, v_t) = (svd.u.unwrap(), svd.v_t.unwrap());
+    let d = (u * v_t).determinant().signum();
+    u * Mat3::from_diagonal(&Vec3::new(1.0, 1.0, d)) * v_t
+}
+
+/// What model B is changed by in a fit, beyond base and tool.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Variant {
+    /// B as it is.
+    Plain,
+    /// `q_B,i = q_i + extra`.
+    Offset(usize),
+    /// `q_B,i = extra - q_i`.
+    Flip(usize),
+    /// B's positions times `exp(extra)` (a log scale keeps the unknown well conditioned).
+    Scale,
+}
+
+/// The result of one fit.
+struct Fit {
+    base: Transform,
+    tool: Transform,
+    extra: f64,
+    cost: f64,
+    residual: PoseDifference,
+}
+
+/// Fits `T_base FK_B'(q) T_tool` to the targets `FK_A(q)`.
+struct Fitter<'a> {
+    model: &'a Model,
+    qs: &'a [Vec<f64>],
+    targets: &'a [Transform],
+}
+
+impl Fitter<'_> {
+    /// `FK_B` of the variant at every sample, before base and tool.
+    fn poses(&self, variant: &Variant, extra: f64) -> Vec<Transform> {
+        let mut data = Data::new(self.model);
+        let mut q_b = vec![0.0; self.model.dof()];
+        self.qs
+            .iter()
+            .map(|q| {
+                q_b.copy_from_slice(q);
+                match *variant {
+                    Variant::Offset(i) => q_b[i] += extra,
+                    Variant::Flip(i) => q_b[i] = extra - q[i],
+                    Variant::Plain | Variant::Scale => {}
+                }
+                let mut pose = *forward_kinematics(self.model, &mut data, &q_b);
+                if *variant == Variant::Scale {
+                    pose.translation *= extra.exp();
+                }
+                pose
+            })
+            .collect()
+    }
+
+    /// The closed-form guess of base and tool for the poses of B.
+    fn initial_guess(&self, poses: &[Transform]) -> (Transform, Transform) {
+        // R_A = R_b R_B R_t, so R_Ak R_Al^T = R_b (R_Bk R_Bl^T) R_b^T: the rotation vectors of
+        // the relative motions are related by R_b alone (Kabsch).
+        let mut h = Mat3::zeros();
+        for k in 1..poses.len() {
+            let a = log(&(self.targets[k].rotation * self.targets[k - 1].rotation.transpose()));
+            let b = log(&(poses[k].rotation * poses[k - 1].rotation.transpose()));
+            h += a * b.transpose();
+        }
+        let r_base = if h.norm() > 0.0 {
+            nearest_rotation(&h)
+        } else {
+            Mat3::identity()
+        };
+        let mut sum = Mat3::zeros();
+        for (target, pose) in self.targets.iter().zip(poses) {
+            sum += pose.rotation.transpose() * r_base.transpose() * target.rotation;
+        }
+        let r_tool = nearest_rotation(&sum);
+        // p_A = p_b + R_b R_B p_t + R_b p_B: linear in (p_b, p_t).
+        let mut normal = nalgebra::Matrix6::<f64>::zeros();
+        let mut rhs = nalgebra::Vector6::<f64>::zeros();
+        for (target, pose) in self.targets.iter().zip(poses) {
+            let mut rows = nalgebra::Matrix3x6::<f64>::zeros();
+            rows.fixed_view_mut::<3, 3>(0, 0).copy_from(&Mat3::identity());
+            rows.fixed_view_mut::<3, 3>(0, 3)
+                .copy_from(&(r_base * pose.rotation));
+            normal += rows.transpose() * rows;
+            rhs += rows.transpose() * (target.translation - r_base * pose.translation);
+        }
+        let solution = normal
+            .pseudo_inverse(1e-12)
+            .map(|inverse| inverse * rhs)
+            .unwrap_or_else(|_| nalgebra::Vector6::zeros());
+        (
+            Transform {
+                rotation: r_base,
+                translation: Vec3::new(solution[0], solution[1], solution[2]),
+            },
+            Transform {
+                rotation: r_tool,
+                translation: Vec3::new(solution[3], solution[4], solution[5]),
+            },
+        )
+    }
+
+    /// The residual vector: per sample, the position error (m) and the orientation error
+    /// (rad, rotation vector in A's base axes).
+    fn residuals(&self, poses: &[Transform], base: &Transform, tool: &Transform, out: &mut VecN) {
+        for (k, (target, pose)) in self.targets.iter().zip(poses).enumerate() {
+            let predicted = base.compose(pose).compose(tool);
+            let dp = target.translation - predicted.translation;
+            let dr = log(&(target.rotation * predicted.rotation.transpose()));
+            out.fixed_rows_mut::<3>(6 * k).copy_from(&dp);
+            out.fixed_rows_mut::<3>(6 * k + 3).copy_from(&dr);
+        }
+    }
+
+    /// Base, tool and the variant's unknown by Levenberg-Marquardt from a closed-form
+    /// guess (the variant's unknown from `start`, or 0; the scale from the spread of the
+    /// TCP positions).
+    fn fit(&self, variant: &Variant, start: Option<f64>) -> Fit {
+        let extra0 = match (variant, start) {
+            (_, Some(value)) => value,
+            (Variant::Scale, None) => self.log_scale_guess(),
+            _ => 0.0,
+        };
+        let has_extra = *variant != Variant::Plain;
+        let unknowns = if has_extra { 13 } else { 12 };
+        let mut poses = self.poses(variant, extra0);
+        let (mut base, mut tool) = self.initial_guess(&poses);
+        let mut extra = extra0;
+        let rows = 6 * self.targets.len();
+        let mut r = VecN::zeros(rows);
+        self.residuals(&poses, &base, &tool, &mut r);
+        let mut cost = r.norm_squared();
+        let mut jacobian = MatN::zeros(rows, unknowns);
+        let (mut plus, mut minus, mut trial) = (VecN::zeros(rows), VecN::zeros(rows), VecN::zeros(rows));
+        let mut lambda = 1e-3;
+        for _ in 0..100 {
+            self.jacobian(&poses, &base, &tool, &mut jacobian);
+            if has_extra {
+                // The variant's unknown by central differences.
+                let step = 1e-6;
+                for (sign, out) in [(1.0, &mut plus), (-1.0, &mut minus)] {
+                    self.residuals(&self.poses(variant, extra + sign * step), &base, &tool, out);
+                }
+                jacobian.set_column(12, &((&plus - &minus) / (2.0 * step)));
+            }
+            let jtj = jacobian.transpose() * &jacobian;
+            let jtr = jacobian.transpose() * &r;
+            let mut improved = false;
+            while lambda < 1e12 {
+                let mut damped = jtj.clone();
+                for d in 0..unknowns {
+                    damped[(d, d)] += lambda * (jtj[(d, d)] + 1e-12);
+                }
+                let Some(delta) = damped.cholesky().map(|c| c.solve(&(-&jtr))) else {
+                    lambda *= 10.0;
+                    continue;
+                };
+                let mut full = [0.0; 13];
+                full[..unknowns].copy_from_slice(delta.as_slice());
+                let (b, t, e) = apply(&base, &tool, extra, &full);
+                let trial_poses = if has_extra {
+                    self.poses(variant, e)
+                } else {
+                    poses.clone()
+                };
+                self.residuals(&trial_poses, &b, &t, &mut trial);
+                let trial_cost = trial.norm_squared();
+                if trial_cost < cost {
+                    let converged = cost - trial_cost <= 1e-12 * cost;
+                    (base, tool, extra, poses, cost) = (b, t, e, trial_poses, trial_cost);
+                    std::mem::swap(&mut r, &mut trial);
+                    lambda = (lambda / 5.0).max(1e-12);
+                    improved = !converged;
+                    break;
+                }
+                lambda *= 4.0;
+            }
+            if !improved || cost < 1e-28 {
+                break;
+            }
+        }
+        let residual = difference(self.qs, self.targets, &poses, &base, &tool);
+        Fit {
+            base,
+            tool,
+            extra,
+            cost,
+            residual,
+        }
+    }
+
+    /// The residuals' derivatives by the base and tool steps of [`apply`], to first order
+    /// in the orientation error (Gauss-Newton's usual approximation, exact at a zero
+    /// residual): for the prediction `(R, p) = T_base P T_tool`,
+    /// `d(dp) = [p - p_b]x w_b - v_b - R_b R_P v_t` and `d(dr) = -w_b - R_b R_P w_t`.
+    fn jacobian(&self, poses: &[Transform], base: &Transform, tool: &Transform, out: &mut MatN) {
+        for (k, pose) in poses.iter().enumerate() {
+            let placed = base.compose(pose);
+            let p = placed.compose(tool).translation;
+            let lever = crate::math::skew(&(p - base.translation));
+            let r = placed.rotation;
+            let mut block = out.fixed_view_mut::<6, 12>(6 * k, 0);
+            block.fill(0.0);
+            block.fixed_view_mut::<3, 3>(0, 0).copy_from(&lever);
+            block.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-Mat3::identity()));
+            block.fixed_view_mut::<3, 3>(0, 9).copy_from(&(-r));
+            block.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-Mat3::identity()));
+            block.fixed_view_mut::<3, 3>(3, 6).copy_from(&(-r));
+        }
+    }
+
+    /// `ln(spread of A's TCP positions / spread of B's)`: the scale guess.
+    fn log_scale_guess(&self) -> f64 {
+        let spread = |points: &mut dyn Iterator<Item = Vec3>| {
+            let points: Vec<Vec3> = points.collect();
+            let mean = points.iter().sum::<Vec3>() / points.len() as f64;
+            points
+                .iter()
+                .map(|p| (p - mean).norm_squared())
+                .sum::<f64>()
+                .sqrt()
+        };
+        let a = spread(&mut self.targets.iter().map(|t| t.translation));
+        let b = spread(&mut self.poses(&Variant::Plain, 0.0).iter().map(|t| t.translation));
+        if a > 0.0 && b > 0.0 {
+            (a / b).ln()
+        } else {
+            0.0
+        }
+    }
+
+    /// The fits with one more unknown, reported where they explain most of what the
+    /// alignment leaves, best first.
+    fn hints(&self, aligned: &Fit) -> Vec<Hint> {
+        // Nothing to explain once the residual is at round-off.
+        if aligned.residual.rms_position_m < 1e-9 && aligned.residual.rms_orientation_rad < 1e-9 {
+            return Vec::new();
+        }
+        let explains = |fit: &Fit| fit.cost < 0.0625 * aligned.cost;
+        let mut hints = Vec::new();
+        let half_turns = [0.0, 0.5, 1.0, -0.5];
+        for i in 0..self.model.dof() {
+            let kind = self.model.joints()[i].kind;
+            for variant in [Variant::Offset(i), Variant::Flip(i)] {
+                // Several starts: an offset of a quarter or half turn is beyond the reach of
+                // a local fit from zero.
+                let starts: Vec<f64> = match kind {
+                    JointKind::Revolute => half_turns.iter().map(|h| h * std::f64::consts::PI).collect(),
+                    JointKind::Prismatic => vec![0.0],
+                };
+                let best = starts
+                    .into_iter()
+                    .map(|s| self.fit(&variant, Some(s)))
+                    .min_by(|x, y| x.cost.total_cmp(&y.cost))
+                    .expect("at least one start");
+                if !explains(&best) {
+                    continue;
+                }
+                let unit = kind.position_unit();
+                let value = match kind {
+                    JointKind::Revolute => wrap_angle(best.extra),
+                    JointKind::Prismatic => best.extra,
+                };
+                let (kind_name, message) = match variant {
+                    Variant::Offset(_) => (
+                        "joint_offset",
+                        format!(
+                            "joint {}: B's zero is A's {value:.6} {unit}{}: with q_B = q_A + ({value:.6}) the residual falls to {:.3e} m, {:.3e} rad",
+                            i + 1,
+                            degrees(kind, value),
+                            best.residual.max_position_m,
+                            best.residual.max_orientation_rad
+                        ),
+                    ),
+                    _ => (
+                        "flipped_axis",
+                        format!(
+                            "joint {}: B's axis points the other way: with q_B = ({value:.6}) - q_A the residual falls to {:.3e} m, {:.3e} rad",
+                            i + 1,
+                            best.residual.max_position_m,
+                            best.residual.max_orientation_rad
+                        ),
+                    ),
+                };
+                hints.push((
+                    best.cost,
+                    Hint {
+                        kind: kind_name,
+                        joint: Some(i + 1),
+                        value,
+                        residual: best.residual,
+                        message,
+                    },
+                ));
+            }
+        }
+        let scaled = self.fit(&Variant::Scale, None);
+        if explains(&scaled) {
+            let s = scaled.extra.exp();
+            let units = if (s / 1e-3 - 1.0).abs() < 0.05 {
+                ": B's lengths look like millimetres where A's are metres"
+            } else if (s / 1e3 - 1.0).abs() < 0.05 {
+                ": B's lengths look like metres where A's are millimetres"
+            } else {
+                ""
+            };
+            hints.push((
+                scaled.cost,
+                Hint {
+                    kind: "length_scale",
+                    joint: None,
+                    value: s,
+                    message: format!(
+                    "B's lengths times {s:.6} match A's{units}: the residual falls to {:.3e} m, {:.3e} rad",
+                    scaled.residual.max_position_m, scaled.residual.max_orientation_rad
+                ),
+                    residual: scaled.residual,
+                },
+            ));
+        }
+        // The best explanation first.
+        hints.sort_by(|x, y| x.0.total_cmp(&y.0));
+        hints.into_iter().map(|(_, hint)| hint).collect()
+    }
+}
+
+/// Base, tool and extra after a step `delta` = (base rotation, base translation, tool
+/// rotation, tool translation, extra): rotations are updated on the left by `exp`.
+fn apply(base: &Transform, tool: &Transform, extra: f64, delta: &[f64; 13]) -> (Transform, Transform, f64) {
+    let v = |k: usize| Vec3::new(delta[k], delta[k + 1], delta[k + 2]);
+    (
+        Transform {
+            rotation: exp(&v(0)) * base.rotation,
+            translation: base.translation + v(3),
+        },
+        Transform {
+            rotation: exp(&v(6)) * tool.rotation,
+            translation: tool.translation + v(9),
+        },
+        extra + delta[12],
+    )
+}
+
+/// `angle` in `(-pi, pi]`.
+fn wrap_angle(angle: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let wrapped = angle.rem_euclid(TAU);
+    if wrapped > PI {
+        wrapped - TAU
+    } else {
+        wrapped
+    }
+}
+
+/// ` (x deg)` for a revolute joint.
+fn degrees(kind: JointKind, value: f64) -> String {
+    match kind {
+        JointKind::Revolute => format!(" ({:.4} deg)", value.to_degrees()),
+        JointKind::Prismatic => String::new(),
+    }
+}
+
+/// `targets` against `base * poses * tool`, sample by sample.
+fn difference(
+    qs: &[Vec<f64>],
+    targets: &[Transform],
+    poses: &[Transform],
+    base: &Transform,
+    tool: &Transform,
+) -> PoseDifference {
+    let (mut max_p, mut sum_p, mut max_r, mut sum_r, mut worst) = (0.0f64, 0.0, 0.0f64, 0.0, 0);
+    for (k, (target, pose)) in targets.iter().zip(poses).enumerate() {
+        let predicted = base.compose(pose).compose(tool);
+        let dp = (target.translation - predicted.translation).norm();
+        let dr = log(&(target.rotation * predicted.rotation.transpose())).norm();
+        if dp > max_p {
+            (max_p, worst) = (dp, k);
+        }
+        max_r = max_r.max(dr);
+        sum_p += dp * dp;
+        sum_r += dr * dr;
+    }
+    let count = targets.len() as f64;
+    PoseDifference {
+        max_position_m: max_p,
+        rms_position_m: (sum_p / count).sqrt(),
+        max_orientation_rad: max_r,
+        rms_orientation_rad: (sum_r / count).sqrt(),
+        worst_q: qs[worst].clone(),
+    }
+}
+
+/// Masses, centres of mass and inertias at `q = 0` in A's base frame.
+fn compare_inertials(a: &Model, b: &Model, base: &Transform) -> InertialComparison {
+    let world = |model: &Model, base: &Transform| -> Vec<Inertial> {
+        let mut data = Data::new(model);
+        forward_kinematics(model, &mut data, &vec![0.0; model.dof()]);
+        model
+            .bodies()
+            .iter()
+            .zip(&data.base_from_joint)
+            .map(|(body, frame)| body.transformed(&base.compose(frame)))
+            .collect()
+    };
+    let bodies_a = world(a, &Transform::identity());
+    let bodies_b = world(b, base);
+    let bodies = bodies_a
+        .iter()
+        .zip(&bodies_b)
+        .enumerate()
+        .map(|(i, (ia, ib))| {
+            let difference = (ia.inertia - ib.inertia).symmetric_eigenvalues();
+            BodyDifference {
+                body: i + 1,
+                mass_a_kg: ia.mass,
+                mass_b_kg: ib.mass,
+                com_a_m: ia.com.into(),
+                com_b_m: ib.com.into(),
+                com_distance_m: (ia.com - ib.com).norm(),
+                inertia_a_kg_m2: ia.inertia_components(),
+                inertia_b_kg_m2: ib.inertia_components(),
+                inertia_difference_kg_m2: difference.amax(),
+            }
+        })
+        .collect();
+    InertialComparison {
+        total_mass_a_kg: a.total_mass(),
+        total_mass_b_kg: b.total_mass(),
+        gravity_a: a.gravity().into(),
+        gravity_b: (base.rotation * b.gravity()).into(),
+        bodies,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::catalog;
+    use crate::model::Joint;
+
+    fn options() -> CompareOptions {
+        CompareOptions { samples: 40, seed: 7 }
+    }
+
+    /// `model` with new joints, bodies or TCP (the rest kept).
+    fn rebuilt(
+        model: &Model,
+        edit: impl FnOnce(&mut Vec<Joint>, &mut Vec<Inertial>, &mut Transform),
+    ) -> Model {
+        let (mut joints, mut bodies, mut tcp) = (
+            model.joints().to_vec(),
+            model.bodies().to_vec(),
+            *model.joint_from_tcp(),
+        );
+        edit(&mut joints, &mut bodies, &mut tcp);
+        Model::new("edited", joints, bodies, tcp, model.gravity()).unwrap()
+    }
+
+    fn close(a: &Transform, b: &Transform, tolerance: f64) -> bool {
+        (a.rotation - b.rotation).norm() < tolerance && (a.translation - b.translation).norm() < tolerance
+    }
+
+    fn transform_of(p: &Placement) -> Transform {
+        Transform::from_xyz_rpy(p.xyz, p.rpy)
+    }
+
+    #[test]
+    fn a_model_equals_itself() {
+        let ur3 = catalog::load("ur3").unwrap();
+        let c = compare(&ur3, &ur3, &options()).unwrap();
+        assert_eq!(c.raw.max_position_m, 0.0);
+        assert_eq!(c.raw.max_orientation_rad, 0.0);
+        assert!(c.alignment.residual.max_position_m < 1e-12);
+        assert!(close(
+            &transform_of(&c.alignment.base),
+            &Transform::identity(),
+            1e-12
+        ));
+        assert!(close(
+            &transform_of(&c.alignment.tool),
+            &Transform::identity(),
+            1e-12
+        ));
+        assert!(c.hints.is_empty());
+        assert_eq!(c.inertials.total_mass_a_kg, c.inertials.total_mass_b_kg);
+        for body in &c.inertials.bodies {
+            assert!(body.com_distance_m < 1e-15 && body.inertia_difference_kg_m2 < 1e-15);
+        }
+    }
+
+    #[test]
+    fn alignment_recovers_a_moved_base_and_tool() {
+        let ur3 = catalog::load("ur3").unwrap();
+        // B = X FK_A(q) Y, so FK_A = X^-1 FK_B Y^-1.
+        let x = Transform::from_xyz_rpy([0.3, -0.1, 0.05], [0.2, -2.5, 3.0]);
+        let y = Transform::from_xyz_rpy([0.0, 0.02, 0.11], [1.0, 0.4, -0.3]);
+        let moved = rebuilt(&ur3, |joints, _, tcp| {
+            joints[0].parent_from_joint = x.compose(&joints[0].parent_from_joint);
+            *tcp = tcp.compose(&y);
+        });
+        let c = compare(&ur3, &moved, &options()).unwrap();
+        assert!(c.raw.max_position_m > 0.1, "the raw difference is large");
+        assert!(
+            c.alignment.residual.max_position_m < 1e-10,
+            "{:?}",
+            c.alignment.residual
+        );
+        assert!(c.alignment.residual.max_orientation_rad < 1e-10);
+        assert!(close(&transform_of(&c.alignment.base), &x.inverse(), 1e-9));
+        assert!(close(&transform_of(&c.alignment.tool), &y.inverse(), 1e-9));
+        assert!(c.hints.is_empty(), "{:?}", c.hints);
+    }
+
+    #[test]
+    fn a_joint_offset_is_found() {
+        let ur3 = catalog::load("ur3").unwrap();
+        let offset = 0.3;
+        // B's joint 3 frame turned by -offset: q_B = q_A + offset gives A's pose.
+        let shifted = rebuilt(&ur3, |joints, _, _| {
+            let p = &mut joints[2].parent_from_joint;
+            *p = p.compose(&Transform::rot_z(-offset));
+        });
+        let c = compare(&ur3, &shifted, &options()).unwrap();
+        assert!(c.alignment.residual.max_position_m > 1e-3);
+        // The best explanation comes first.
+        let hint = &c.hints[0];
+        assert_eq!(
+            (hint.kind, hint.joint),
+            ("joint_offset", Some(3)),
+            "{:?}",
+            c.hints
+        );
+        assert!((hint.value - offset).abs() < 1e-9, "{}", hint.value);
+        assert!(hint.residual.max_position_m < 1e-10);
+    }
+
+    #[test]
+    fn a_flipped_axis_is_found() {
+        let ur3 = catalog::load("ur3").unwrap();
+        // Rx(pi) Rz(q) Rx(pi) = Rz(-q): B's joint 4 turns the other way.
+        let flip = Transform::rot_x(std::f64::consts::PI);
+        let flipped = rebuilt(&ur3, |joints, _, _| {
+            joints[3].parent_from_joint = joints[3].parent_from_joint.compose(&flip);
+            joints[4].parent_from_joint = flip.compose(&joints[4].parent_from_joint);
+        });
+        let c = compare(&ur3, &flipped, &options()).unwrap();
+        assert!(c.alignment.residual.max_position_m > 1e-3);
+        let hint = &c.hints[0];
+        assert_eq!(
+            (hint.kind, hint.joint),
+            ("flipped_axis", Some(4)),
+            "{:?}",
+            c.hints
+        );
+        assert!(hint.value.abs() < 1e-9, "{}", hint.value);
+        assert!(hint.residual.max_position_m < 1e-10);
+    }
+
+    #[test]
+    fn millimetres_are_found() {
+        let ur3 = catalog::load("ur3").unwrap();
+        let in_mm = rebuilt(&ur3, |joints, bodies, tcp| {
+            for joint in joints.iter_mut() {
+                joint.parent_from_joint.translation *= 1000.0;
+                joint.joint_from_link.translation *= 1000.0;
+            }
+            for body in bodies.iter_mut() {
+                body.com *= 1000.0;
+            }
+            tcp.translation *= 1000.0;
+        });
+        let c = compare(&ur3, &in_mm, &options()).unwrap();
+        let hint = &c.hints[0];
+        assert_eq!(hint.kind, "length_scale", "{:?}", c.hints);
+        assert!((hint.value - 1e-3).abs() < 1e-12, "{}", hint.value);
+        assert!(hint.message.contains("millimetres"), "{}", hint.message);
+        assert!(hint.residual.max_position_m < 1e-10);
+    }
+
+    #[test]
+    fn mass_differences_are_exact() {
+        let ur3 = catalog::load("ur3").unwrap();
+        let heavier = rebuilt(&ur3, |_, bodies, _| {
+            bodies[1].mass += 0.5;
+            bodies[1].inertia += Mat3::from_diagonal(&Vec3::new(0.0, 0.0, 0.002));
+        });
+        let c = compare(&ur3, &heavier, &options()).unwrap();
+        let i = &c.inertials;
+        assert_eq!(
+            i.total_mass_b_kg - i.total_mass_a_kg,
+            heavier.total_mass() - ur3.total_mass()
+        );
+        for body in &i.bodies {
+            let extra_mass = if body.body == 2 { 0.5 } else { 0.0 };
+            assert_eq!(body.mass_b_kg - body.mass_a_kg, extra_mass);
+            assert!(body.com_distance_m < 1e-15);
+            // The added 0.002 kg m^2 about body 2's z, whatever axis that is at q = 0.
+            let extra_inertia = if body.body == 2 { 0.002 } else { 0.0 };
+            assert!((body.inertia_difference_kg_m2 - extra_inertia).abs() < 1e-15);
+        }
+        assert!(c.alignment.residual.max_position_m < 1e-12 && c.hints.is_empty());
+    }
+
+    #[test]
+    fn different_joint_counts_are_refused() {
+        let ur3 = catalog::load("ur3").unwrap();
+        let shorter = Model::new(
+            "five",
+            ur3.joints()[..5].to_vec(),
+            ur3.bodies()[..5].to_vec(),
+            Transform::identity(),
+            ur3.gravity(),
+        )
+        .unwrap();
+        let message = compare(&ur3, &shorter, &options()).unwrap_err().to_string();
+        assert!(
+            message.contains("has 6") && message.contains("has 5"),
+            "{message}"
+        );
+    }
+}
