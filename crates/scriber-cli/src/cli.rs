@@ -41,6 +41,9 @@ pub enum RobotAction {
         /// A built-in name or a robot file.
         robot: String,
     },
+    /// Are two models the same robot? TCP differences over random joint positions, the
+    /// base and tool transforms that best align them, hints, and inertial differences.
+    Compare(CompareArgs),
 }
 
 #[derive(Debug, Args)]
@@ -92,4 +95,27 @@ pub struct DrawArgs {
     /// Print nothing but warnings and errors.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Model A: a built-in name, a robot file or a URDF file.
+    pub a: String,
+    /// Model B, with as many joints as A.
+    pub b: String,
+    /// URDF only: A's tip link (default: the end of the longest chain of movable joints).
+    #[arg(long, value_name = "LINK")]
+    pub tip_a: Option<String>,
+    /// URDF only: B's tip link.
+    #[arg(long, value_name = "LINK")]
+    pub tip_b: Option<String>,
+    /// Random joint positions to compare at.
+    #[arg(long, default_value_t = 200, value_name = "N")]
+    pub samples: usize,
+    /// Seed of the random joint positions.
+    #[arg(long, default_value_t = 1, value_name = "S")]
+    pub seed: u64,
+    /// Print exactly one JSON object instead of tables.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -1,4 +1,4 @@
-//! `scriber robots`, `scriber robot show`, `scriber robot export`.
+//! `scriber robots`, `scriber robot show`, `scriber robot export`, `scriber robot compare`.
 
 use crate::cli::RobotAction;
 use anyhow::Result;
@@ -40,6 +40,7 @@ pub fn run(action: RobotAction) -> Result<ExitCode> {
             print!("{}", robot_file::to_toml(description));
             Ok(ExitCode::SUCCESS)
         }
+        RobotAction::Compare(args) => compare(&args),
     }
 }
 
@@ -168,4 +169,126 @@ fn show_joints(model: &Model) {
         "TCP in the last joint frame: xyz ({:.5}, {:.5}, {:.5}) m",
         t.x, t.y, t.z
     );
+}
+
+fn compare(args: &crate::cli::CompareArgs) -> Result<ExitCode> {
+    use scriber::model::compare::{self, CompareOptions, PoseDifference};
+    let here = std::path::Path::new(".");
+    let a = catalog::resolve_with(&args.a, args.tip_a.as_deref(), here)
+        .map_err(|e| anyhow::anyhow!("model A: {e}"))?;
+    let b = catalog::resolve_with(&args.b, args.tip_b.as_deref(), here)
+        .map_err(|e| anyhow::anyhow!("model B: {e}"))?;
+    if args.samples < 2 {
+        anyhow::bail!(
+            "--samples: expected at least 2 joint positions, got {}",
+            args.samples
+        );
+    }
+    let options = CompareOptions {
+        samples: args.samples,
+        seed: args.seed,
+    };
+    let c = compare::compare(&a, &b, &options)
+        .map_err(|e| anyhow::anyhow!("robot compare {} {}: {e}", args.a, args.b))?;
+    if args.json {
+        println!("{}", serde_json::to_string(&c)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    let pose = |d: &PoseDifference| {
+        format!(
+            "position max {:.3e} m (rms {:.3e} m), orientation max {:.3e} rad = {:.4} deg (rms {:.3e} rad)",
+            d.max_position_m,
+            d.rms_position_m,
+            d.max_orientation_rad,
+            d.max_orientation_rad.to_degrees(),
+            d.rms_orientation_rad
+        )
+    };
+    println!("A: {}   B: {}   joints: {}", c.a, c.b, c.joints);
+    println!(
+        "{} random joint positions (seed {}), uniform in both models' limits:",
+        c.samples, c.seed
+    );
+    for (i, [lo, hi]) in c.sampled_ranges.iter().enumerate() {
+        let unit = a.joints()[i].kind.position_unit();
+        println!("  joint {}: [{lo:.4}, {hi:.4}] {unit}", i + 1);
+    }
+    println!();
+    println!("1. TCP of A against TCP of B, frames as they are (distance between the TCP points;");
+    println!("   angle of the rotation from one TCP orientation to the other):");
+    println!("   {}", pose(&c.raw));
+    println!("   worst at q = {:?}", rounded(&c.raw.worst_q));
+    println!();
+    println!("2. Best fixed transforms with T_base * FK_B(q) * T_tool = FK_A(q)");
+    println!("   (least squares over the samples; 1 rad of orientation error weighs as 1 m):");
+    let placement = |name: &str, p: &compare::Placement, what: &str| {
+        println!(
+            "   {name}: xyz [{:.6}, {:.6}, {:.6}] m, rpy [{:.6}, {:.6}, {:.6}] rad ({:.4} deg about one axis): {what}",
+            p.xyz[0],
+            p.xyz[1],
+            p.xyz[2],
+            p.rpy[0],
+            p.rpy[1],
+            p.rpy[2],
+            p.angle_rad.to_degrees()
+        );
+    };
+    placement("T_base", &c.alignment.base, "B's base frame in A's base frame");
+    placement("T_tool", &c.alignment.tool, "A's TCP frame in B's TCP frame");
+    println!("   residual after alignment: {}", pose(&c.alignment.residual));
+    let r = &c.alignment.residual;
+    if r.max_position_m < 1e-9 && r.max_orientation_rad < 1e-9 {
+        println!(
+            "   => the same kinematics up to the choice of base and TCP frames (residual at round-off)."
+        );
+    } else {
+        println!("   worst at q = {:?}", rounded(&r.worst_q));
+    }
+    println!();
+    if c.hints.is_empty() {
+        println!(
+            "3. Hints: none (no single joint offset, flipped axis or length scale explains the residual)."
+        );
+    } else {
+        println!("3. Hints (each a refit with one more unknown, best first):");
+        for hint in &c.hints {
+            println!("   - {}", hint.message);
+        }
+    }
+    println!();
+    let i = &c.inertials;
+    println!(
+        "4. Inertials. Total mass: A {:.4} kg, B {:.4} kg (B - A = {:+.4} kg).",
+        i.total_mass_a_kg,
+        i.total_mass_b_kg,
+        i.total_mass_b_kg - i.total_mass_a_kg
+    );
+    println!(
+        "   Gravity in A's base frame: A [{:.4}, {:.4}, {:.4}], B [{:.4}, {:.4}, {:.4}] m/s^2.",
+        i.gravity_a[0], i.gravity_a[1], i.gravity_a[2], i.gravity_b[0], i.gravity_b[1], i.gravity_b[2]
+    );
+    println!("   Body by body at q = 0, in A's base frame (B's through T_base): mass, distance between the");
+    println!("   centres of mass, and |I_A - I_B| (largest principal value of the difference of the");
+    println!("   inertias about the centres of mass, kg m^2).");
+    println!(
+        "   {:>4} {:>10} {:>10} {:>10} {:>12} {:>14}",
+        "body", "A kg", "B kg", "B - A kg", "com dist m", "|dI| kg m^2"
+    );
+    for body in &i.bodies {
+        println!(
+            "   {:>4} {:>10.4} {:>10.4} {:>+10.4} {:>12.5} {:>14.3e}",
+            body.body,
+            body.mass_a_kg,
+            body.mass_b_kg,
+            body.mass_b_kg - body.mass_a_kg,
+            body.com_distance_m,
+            body.inertia_difference_kg_m2
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Joint values to six decimals, for reading.
+fn rounded(q: &[f64]) -> Vec<f64> {
+    q.iter().map(|v| (v * 1e6).round() / 1e6).collect()
 }

@@ -1488,3 +1488,71 @@ fn urdf_input_errors_name_the_tip_file_and_key() {
         .arg(dir.path().join("out")));
     assert_input_error(&output, &["bad-tool.toml", "tool", "mass"]);
 }
+
+// ---------------------------------------------------------------------------------------------
+// robot compare
+
+/// `scriber robot compare ARGS --json`, which must succeed and print one JSON object.
+fn compare_json(args: &[&str]) -> Map<String, Value> {
+    let output = run(scriber().args(["robot", "compare"]).args(args).arg("--json"));
+    assert_success(&output);
+    single_json_object(&stdout_of(&output))
+}
+
+#[test]
+fn robot_compare_of_a_model_with_itself_finds_no_difference() {
+    let c = compare_json(&["ur3", "ur3"]);
+    assert_eq!(c["joints"], 6);
+    assert_eq!(c["samples"], 200, "the default number of samples");
+    assert_eq!(c["raw"]["max_position_m"].as_f64(), Some(0.0));
+    assert_eq!(c["raw"]["max_orientation_rad"].as_f64(), Some(0.0));
+    let residual = &c["alignment"]["residual"];
+    assert!(residual["max_position_m"].as_f64().unwrap() < 1e-12, "{residual}");
+    assert!(
+        residual["max_orientation_rad"].as_f64().unwrap() < 1e-12,
+        "{residual}"
+    );
+    for key in ["base", "tool"] {
+        assert!(c["alignment"][key]["angle_rad"].as_f64().unwrap() < 1e-12);
+        assert!(numbers(&c["alignment"][key]["xyz"])
+            .iter()
+            .all(|x| x.abs() < 1e-12));
+    }
+    assert_eq!(c["hints"], Value::Array(Vec::new()));
+    let inertials = &c["inertials"];
+    assert_eq!(inertials["total_mass_a_kg"], inertials["total_mass_b_kg"]);
+    assert_eq!(inertials["bodies"].as_array().unwrap().len(), 6);
+    // The same seed gives the same samples.
+    assert_eq!(compare_json(&["ur3", "ur3"]), c);
+}
+
+#[test]
+fn robot_compare_finds_the_half_turn_between_ur_dh_and_urdf_base_frames() {
+    // ROS's UR descriptions put base_link half a turn about z from the DH base frame (the
+    // controller's `base`); tool0 is the DH flange frame.
+    let urdf = path_arg(&examples_dir().join("urdf/ur3_robot.urdf"));
+    let c = compare_json(&["ur3", &urdf, "--tip-b", "tool0", "--samples", "50"]);
+    assert_eq!(c["samples"], 50);
+    assert!(c["raw"]["max_position_m"].as_f64().unwrap() > 0.1);
+    let base = &c["alignment"]["base"];
+    assert!(
+        (base["angle_rad"].as_f64().unwrap() - std::f64::consts::PI).abs() < 1e-9,
+        "{base}"
+    );
+    let rpy = numbers(&base["rpy"]);
+    assert!(rpy[0].abs() < 1e-9 && rpy[1].abs() < 1e-9, "about z: {rpy:?}");
+    assert!(c["alignment"]["tool"]["angle_rad"].as_f64().unwrap() < 1e-9);
+    assert!(c["alignment"]["residual"]["max_position_m"].as_f64().unwrap() < 1e-9);
+    assert_eq!(c["hints"], Value::Array(Vec::new()));
+}
+
+#[test]
+fn robot_compare_input_errors_name_what_is_wrong() {
+    let panda = path_arg(&examples_dir().join("urdf/panda.urdf"));
+    let output = run(scriber().args(["robot", "compare", "ur3", &panda, "--tip-b", "panda_hand_tcp"]));
+    assert_input_error(&output, &["joints", "has 6", "has 7"]);
+    let output = run(scriber().args(["robot", "compare", "ur3", "ur5", "--tip-a", "tool0"]));
+    assert_input_error(&output, &["model A", "tip", "not a URDF"]);
+    let output = run(scriber().args(["robot", "compare", "ur3", "ur5", "--samples", "1"]));
+    assert_input_error(&output, &["--samples", "at least 2"]);
+}
