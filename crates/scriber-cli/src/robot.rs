@@ -196,15 +196,17 @@ fn compare(args: &crate::cli::CompareArgs) -> Result<ExitCode> {
     }
     let pose = |d: &PoseDifference| {
         format!(
-            "position max {:.3e} m (rms {:.3e} m), orientation max {:.3e} rad = {:.4} deg (rms {:.3e} rad)",
-            d.max_position_m,
-            d.rms_position_m,
-            d.max_orientation_rad,
+            "position max {} m (rms {} m), orientation max {} rad = {:.4} deg (rms {} rad)",
+            number(d.max_position_m),
+            number(d.rms_position_m),
+            number(d.max_orientation_rad),
             d.max_orientation_rad.to_degrees(),
-            d.rms_orientation_rad
+            number(d.rms_orientation_rad)
         )
     };
-    println!("A: {}   B: {}   joints: {}", c.a, c.b, c.joints);
+    println!("A: {} (model `{}`)", args.a, c.a);
+    println!("B: {} (model `{}`)", args.b, c.b);
+    println!("joints: {}", c.joints);
     println!(
         "{} random joint positions (seed {}), uniform in both models' limits:",
         c.samples, c.seed
@@ -238,9 +240,8 @@ fn compare(args: &crate::cli::CompareArgs) -> Result<ExitCode> {
     println!("   residual after alignment: {}", pose(&c.alignment.residual));
     let r = &c.alignment.residual;
     if r.max_position_m < 1e-9 && r.max_orientation_rad < 1e-9 {
-        println!(
-            "   => the same kinematics up to the choice of base and TCP frames (residual at round-off)."
-        );
+        println!("   => the same kinematics up to the choice of base and TCP frames (residual below 1e-9:");
+        println!("      round-off and the digits the files print).");
     } else {
         println!("   worst at q = {:?}", rounded(&r.worst_q));
     }
@@ -285,7 +286,36 @@ fn compare(args: &crate::cli::CompareArgs) -> Result<ExitCode> {
             body.inertia_difference_kg_m2
         );
     }
+    println!();
+    println!("5. Limits and ratings, A | B (range rad or m; velocity rad/s or m/s; effort N m or N):");
+    println!(
+        "   {:>5} {:>20} {:>20} {:>9} {:>9} {:>9} {:>9}",
+        "joint", "range A", "range B", "vel A", "vel B", "effort A", "effort B"
+    );
+    let range =
+        |r: Option<[f64; 2]>| r.map_or_else(|| "-".to_string(), |[lo, hi]| format!("[{lo:.4}, {hi:.4}]"));
+    for j in &c.joint_ratings {
+        println!(
+            "   {:>5} {:>20} {:>20} {:>9} {:>9} {:>9} {:>9}",
+            j.joint,
+            range(j.limits_a),
+            range(j.limits_b),
+            optional(j.max_velocity_a, 4),
+            optional(j.max_velocity_b, 4),
+            optional(j.max_effort_a, 1),
+            optional(j.max_effort_b, 1)
+        );
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// Six decimals down to 1e-3, scientific below.
+fn number(value: f64) -> String {
+    if value == 0.0 || value.abs() >= 1e-3 {
+        format!("{value:.6}")
+    } else {
+        format!("{value:.3e}")
+    }
 }
 
 /// Joint values to six decimals, for reading.

@@ -25,6 +25,9 @@
 //!    inertia about it, in A's base frame at `q = 0` (B's mapped through `T_base`): body
 //!    frames differ between descriptions, so their own numbers cannot be compared directly.
 //!
+//! 5. **Limits and ratings** of each joint side by side (position range, velocity limit,
+//!    rated effort), which decide what a drawing may ask of the motors.
+//!
 //! Joint positions are sampled uniformly in the intersection of both models' limits
 //! (`[-pi, pi]` rad for a revolute joint without limits, `[-0.2, 0.2]` m for a prismatic
 //! one), from a seeded generator so that a run can be repeated.
@@ -79,6 +82,27 @@ pub struct Comparison {
     pub hints: Vec<Hint>,
     /// Masses and inertias.
     pub inertials: InertialComparison,
+    /// Limits and ratings, joint by joint.
+    pub joint_ratings: Vec<JointRatings>,
+}
+
+/// One joint's limits and ratings in A and in B (`None` where a model gives none).
+#[derive(Debug, Clone, Serialize)]
+pub struct JointRatings {
+    /// The joint (from 1).
+    pub joint: usize,
+    /// A's position limits `[lower, upper]`, rad or m.
+    pub limits_a: Option<[f64; 2]>,
+    /// B's position limits.
+    pub limits_b: Option<[f64; 2]>,
+    /// A's velocity limit, rad/s or m/s.
+    pub max_velocity_a: Option<f64>,
+    /// B's velocity limit.
+    pub max_velocity_b: Option<f64>,
+    /// A's rated effort, N m or N.
+    pub max_effort_a: Option<f64>,
+    /// B's rated effort.
+    pub max_effort_b: Option<f64>,
 }
 
 /// TCP differences over the samples.
@@ -237,6 +261,21 @@ pub fn compare(a: &Model, b: &Model, options: &CompareOptions) -> Result<Compari
     let aligned = fitter.fit(&Variant::Plain, None);
     let hints = fitter.hints(&aligned);
     let inertials = compare_inertials(a, b, &aligned.base);
+    let joint_ratings = a
+        .joints()
+        .iter()
+        .zip(b.joints())
+        .enumerate()
+        .map(|(i, (ja, jb))| JointRatings {
+            joint: i + 1,
+            limits_a: ja.limits,
+            limits_b: jb.limits,
+            max_velocity_a: ja.max_velocity,
+            max_velocity_b: jb.max_velocity,
+            max_effort_a: ja.max_torque,
+            max_effort_b: jb.max_torque,
+        })
+        .collect();
     Ok(Comparison {
         a: a.name().to_string(),
         b: b.name().to_string(),
@@ -252,6 +291,7 @@ pub fn compare(a: &Model, b: &Model, options: &CompareOptions) -> Result<Compari
         },
         hints,
         inertials,
+        joint_ratings,
     })
 }
 
