@@ -866,6 +866,20 @@ mod tests {
     }
 
     #[test]
+    fn log_inverts_exp_up_to_a_half_turn() {
+        let axis = Vec3::new(0.3, -0.5, 0.8).normalize();
+        for angle in [0.0, 1e-9, 0.4, 2.0, 2.7, 3.1, std::f64::consts::PI - 1e-7] {
+            let w = axis * angle;
+            let back = log(&exp(&w));
+            assert!((back - w).norm() < 1e-9, "angle {angle}: {back} vs {w}");
+        }
+        // A half turn: the axis up to its sign, the angle pi.
+        let back = log(&exp(&(axis * std::f64::consts::PI)));
+        assert!((back.norm() - std::f64::consts::PI).abs() < 1e-12);
+        assert!((back.normalize().dot(&axis).abs() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
     fn a_model_equals_itself() {
         let ur3 = catalog::load("ur3").unwrap();
         let c = compare(&ur3, &ur3, &options()).unwrap();
