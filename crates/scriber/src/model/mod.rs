@@ -175,6 +175,8 @@ pub struct Model {
     tcp_rotation: FixedRotation,
     /// `bodies[i].inertia`, split.
     split_inertias: Vec<SplitInertia>,
+    /// A home posture given with the model (robot file `home`), if any.
+    home: Option<Vec<f64>>,
 }
 
 impl Model {
@@ -291,7 +293,51 @@ impl Model {
             parent_rotations,
             tcp_rotation,
             split_inertias,
+            home: None,
         })
+    }
+
+    /// Gives the model a home posture (one value a joint, rad or m, inside the limits),
+    /// returned by [`Model::home`].
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] for the wrong number of values, [`Error::InvalidJoint`] naming
+    /// the joint whose value is not finite or lies outside its limits.
+    pub fn with_home(mut self, home: Vec<f64>) -> Result<Model> {
+        self.check_dimension("home", &home)?;
+        for (i, (value, joint)) in home.iter().zip(&self.joints).enumerate() {
+            let inside = joint.limits.is_none_or(|[lo, hi]| *value >= lo && *value <= hi);
+            if !value.is_finite() || !inside {
+                return Err(Error::InvalidJoint {
+                    joint: i + 1,
+                    field: "home",
+                    problem: format!(
+                        "must be a finite value inside the joint's limits {:?}, got {value}",
+                        joint.limits
+                    ),
+                });
+            }
+        }
+        self.home = Some(home);
+        Ok(self)
+    }
+
+    /// The arm's default posture, where inverse kinematics starts without a guess: the
+    /// `home` given with the model, else the middle of each joint's limits (zero for a joint
+    /// without limits).
+    pub fn home(&self) -> Vec<f64> {
+        match &self.home {
+            Some(home) => home.clone(),
+            None => self.mid_range(),
+        }
+    }
+
+    /// The middle of each joint's limits, zero for a joint without limits.
+    pub fn mid_range(&self) -> Vec<f64> {
+        self.joints
+            .iter()
+            .map(|j| j.limits.map_or(0.0, |[lo, hi]| 0.5 * (lo + hi)))
+            .collect()
     }
 
     /// Attaches the DH description this model was compiled from (for display and export).

@@ -4,6 +4,9 @@
 //! name = "my-arm"
 //! convention = "standard"            # or "modified"
 //! gravity = [0.0, 0.0, -9.81]        # optional, m/s^2, base frame
+//! # home = [0.0, -1.57, 1.57, ...]   # optional posture, rad or m (or home_deg = [...]):
+//! #                                  # where inverse kinematics starts without a guess;
+//! #                                  # default: the middle of each joint's limits
 //! [[joints]]
 //! kind = "revolute"                  # or "prismatic"
 //! a = 0.0                            # m

@@ -121,6 +121,28 @@ impl DampedSolve {
         info
     }
 
+    /// Solves `J qd = xd` and adds the null-space motion of `z`:
+    /// `qd = J^+ xd + (I - J^+ J) z`, computed as `J^+ (xd - J z) + z` (one solve; see
+    /// [`redundancy`](super::redundancy)). With `z = 0` it is [`DampedSolve::solve`].
+    pub fn solve_with_null_space(
+        &self,
+        jacobian: &Jacobian,
+        xd: &Vector6<f64>,
+        z: &[f64],
+        qd: &mut [f64],
+        scratch: &mut SolveScratch,
+    ) -> SolveInfo {
+        let mut rhs = *xd;
+        for (column, zi) in jacobian.column_iter().zip(z) {
+            rhs -= column * *zi;
+        }
+        let info = self.solve(jacobian, &rhs, qd, scratch);
+        for (out, zi) in qd.iter_mut().zip(z) {
+            *out += zi;
+        }
+        info
+    }
+
     /// The fast path: `y = (G + t sum u u^T)^-1 (xd - sum u (u . xd))` over the directions
     /// `u` lost at the previous solve, when they are still lost and every other eigenvalue
     /// of `G` is provably above `singular_threshold^2`. `None` when that cannot be shown.

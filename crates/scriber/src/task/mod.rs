@@ -6,6 +6,8 @@
 //! - [`timing`], how fast each segment is traced (the report's constant speed per segment,
 //!   or a trapezoidal speed profile), and where the samples fall.
 //! - [`ik`], numeric inverse kinematics for the start pose.
+//! - [`redundancy`], what arms with more than six joints do with their spare freedom (stay
+//!   near mid-range and near the start posture), and joint-limit margins of a run.
 //! - [`simulate`], joint motion by resolved-rate integration along the path, and joint
 //!   torques with the wall's reaction (quasi-static or full dynamics), streamed sample by
 //!   sample.
@@ -15,6 +17,7 @@
 
 pub mod drawing;
 pub mod ik;
+pub mod redundancy;
 pub mod report_replica;
 pub mod scenario;
 pub mod simulate;

@@ -8,7 +8,8 @@
 //! [start]
 //! joints_deg = [0, 0, 90, -90, 0, 0] # or joints = [...] in rad/m, or on_wall = true
 //! # on_wall = true                   # solve IK: pen tip at the drawing's first point, pen
-//! # guess_deg = [...]                # along -normal, starting from this guess
+//! # guess_deg = [...]                # along -normal, starting from this guess (or
+//! #                                  # guess = [...] in rad/m; default: the robot's home)
 //!
 //! [wall]
 //! # point = [x, y, z]                # default: the pen tip at the start joints
@@ -43,10 +44,15 @@
 //! damping = 0.01                     # largest damping
 //! cutoff = 1e-7                      # relative rank cutoff
 //! tracking_tolerance = 0.001         # m
+//! null_space = true                  # arms with > 6 joints: use the spare freedom to stay
+//! null_space_gain = 1.0              # near mid-range and the start posture (see
+//! null_space_limit_weight = 1.0      # task::redundancy for what is minimised); no effect
+//! null_space_posture_weight = 1.0    # on arms of 6 joints or fewer
 //! ```
 
 use super::drawing::{Path, Point2, Shape};
 use super::ik::{self, DampedSolve, IkTarget};
+use super::redundancy::NullSpace;
 use super::report_replica::{report_arch, report_start};
 use super::simulate::{Contact, Dynamics, Integrator, Task};
 use super::timing::Timing;
@@ -192,6 +198,10 @@ struct SolverFile {
     damping: Option<f64>,
     cutoff: Option<f64>,
     tracking_tolerance: Option<f64>,
+    null_space: Option<bool>,
+    null_space_gain: Option<f64>,
+    null_space_limit_weight: Option<f64>,
+    null_space_posture_weight: Option<f64>,
 }
 
 /// A loaded scenario: the task and a name for it.
@@ -275,6 +285,7 @@ impl Scenario {
                 },
                 integrator: Integrator::Euler,
                 solve: DampedSolve::default(),
+                null_space: Some(NullSpace::default()),
                 dynamics: Dynamics::QuasiStatic,
                 tracking_tolerance: 1e-3,
             },
@@ -497,19 +508,7 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
                 g.clone()
             }
             (None, Some(g)) => degrees_to_joints(&model, "start.guess_deg", g)?,
-            (None, None) => model
-                .joints()
-                .iter()
-                .map(|j| {
-                    j.limits.map_or(0.0, |[lo, hi]| {
-                        if lo <= 0.0 && hi >= 0.0 {
-                            0.0
-                        } else {
-                            (lo + hi) / 2.0
-                        }
-                    })
-                })
-                .collect(),
+            (None, None) => model.home(),
             _ => return Err(invalid("start", "give guess or guess_deg, not both")),
         };
         let target = IkTarget {
@@ -629,6 +628,34 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
     }
     let tracking_tolerance =
         finite_positive("solver.tracking_tolerance", s.tracking_tolerance.unwrap_or(1e-3))?;
+    let null_space_defaults = NullSpace::default();
+    let null_space_settings = NullSpace {
+        gain: finite_non_negative(
+            "solver.null_space_gain",
+            s.null_space_gain.unwrap_or(null_space_defaults.gain),
+        )?,
+        limit_weight: finite_non_negative(
+            "solver.null_space_limit_weight",
+            s.null_space_limit_weight
+                .unwrap_or(null_space_defaults.limit_weight),
+        )?,
+        posture_weight: finite_non_negative(
+            "solver.null_space_posture_weight",
+            s.null_space_posture_weight
+                .unwrap_or(null_space_defaults.posture_weight),
+        )?,
+    };
+    let null_space = s.null_space.unwrap_or(true).then_some(null_space_settings);
+    if s.null_space == Some(false)
+        && (s.null_space_gain.is_some()
+            || s.null_space_limit_weight.is_some()
+            || s.null_space_posture_weight.is_some())
+    {
+        return Err(invalid(
+            "solver.null_space",
+            "is false, so null_space_gain and the null_space weights would have no effect: remove them",
+        ));
+    }
     Ok(Scenario {
         name: file.name.unwrap_or_else(|| default_name.to_string()),
         task: Task {
@@ -640,6 +667,7 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
             contact,
             integrator,
             solve,
+            null_space,
             dynamics,
             tracking_tolerance,
         },

@@ -9,6 +9,14 @@
 //!   orientation error, `q += qd dt`: errors decay at rate `kp` instead of accumulating;
 //! - [`Integrator::Rk4`]: the open-loop ODE `q' = J(q)^+ [v(t); 0]` by classical Runge-Kutta.
 //!
+//! An arm with more than six joints adds, with [`Task::null_space`] set, the null-space
+//! motion `(I - J^+ J) z` that keeps its joints near mid-range and near the start posture
+//! (see [`redundancy`](super::redundancy)); the rate is then `J^+ xd + (I - J^+ J) z`.
+//!
+//! Joint positions are not clamped to their limits: a sample outside a joint's range is
+//! recorded as a [`ViolationKind::PositionLimit`] naming the joint, time and segment (and
+//! fails `scriber draw --strict`), so the numbers stay those of the motion the task asks.
+//!
 //! **Torques.** The wall pushes the pen with the wrench `F = [f n - mu f t; 0]` (normal
 //! force `f` along the wall normal `n`, Coulomb drag against the direction of travel `t`),
 //! base-frame components at the TCP. Quasi-static: `tau = g(q) - J(q)^T F`. Full:
@@ -21,6 +29,7 @@
 
 use super::drawing::Path;
 use super::ik::{orientation_error, DampedSolve, SolveScratch};
+use super::redundancy::NullSpace;
 use super::summary::{Summary, ViolationKind};
 use super::timing::{PathState, Schedule};
 use super::Wall;
@@ -84,6 +93,8 @@ pub struct Task {
     pub integrator: Integrator,
     /// The damped least-squares settings.
     pub solve: DampedSolve,
+    /// The null-space term for arms with more than six joints (`None`: minimum-norm rates).
+    pub null_space: Option<NullSpace>,
     /// Torque model.
     pub dynamics: Dynamics,
     /// Distance from the ideal path beyond which the path counts as not followed, m.
@@ -193,6 +204,7 @@ struct Scratch {
     qdd: Vec<f64>,
     stage: [Vec<f64>; 4],
     q_stage: Vec<f64>,
+    null_motion: Vec<f64>,
     tau: Vec<f64>,
     gravity: Vec<f64>,
     contact: Vec<f64>,
@@ -218,7 +230,34 @@ impl Task {
         [f.x, f.y, f.z, 0.0, 0.0, 0.0]
     }
 
+    /// The null-space term in force: set and with spare joints to use it.
+    fn active_null_space(&self) -> Option<&NullSpace> {
+        self.null_space.as_ref().filter(|_| self.model.dof() > 6)
+    }
+
+    /// Joint rates for the TCP rates `xd` with the Jacobian in `data` (see the module
+    /// docs); `null_motion` is scratch of one value a joint.
+    fn rate(
+        &self,
+        data: &Data,
+        scratch: &mut SolveScratch,
+        q: &[f64],
+        xd: &Vector6<f64>,
+        null_motion: &mut [f64],
+        out: &mut [f64],
+    ) -> super::ik::SolveInfo {
+        match self.active_null_space() {
+            None => self.solve.solve(&data.jacobian, xd, out, scratch),
+            Some(null_space) => {
+                null_space.motion(&self.model, &self.start, q, null_motion);
+                self.solve
+                    .solve_with_null_space(&data.jacobian, xd, null_motion, out, scratch)
+            }
+        }
+    }
+
     /// Rates of the open-loop ODE at `q`, time `local` of `segment`, using `data` as scratch.
+    #[allow(clippy::too_many_arguments)]
     fn open_loop_rate(
         &self,
         data: &mut Data,
@@ -226,11 +265,12 @@ impl Task {
         q: &[f64],
         segment: usize,
         local: f64,
+        null_motion: &mut [f64],
         out: &mut [f64],
     ) {
         let state = self.state(segment, local);
-        let j = algorithm::jacobian(&self.model, data, q);
-        self.solve.solve(j, &self.xd_open_loop(&state), out, scratch);
+        algorithm::jacobian(&self.model, data, q);
+        self.rate(data, scratch, q, &self.xd_open_loop(&state), null_motion, out);
     }
 }
 
@@ -257,6 +297,7 @@ where
         qdd: vec![0.0; n],
         stage: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
         q_stage: vec![0.0; n],
+        null_motion: vec![0.0; n],
         tau: vec![0.0; n],
         gravity: vec![0.0; n],
         contact: vec![0.0; n],
@@ -308,7 +349,7 @@ where
                 xd
             }
         };
-        let info = task.solve.solve(&s.data.jacobian, &xd, &mut s.qd, &mut s.solve);
+        let info = task.rate(&s.data, &mut s.solve, &q, &xd, &mut s.null_motion, &mut s.qd);
         if index == 0 {
             s.previous_qd.copy_from_slice(&s.qd);
         }
@@ -380,6 +421,7 @@ where
                         &s.q_stage,
                         segment,
                         t0 + fraction * dt,
+                        &mut s.null_motion,
                         &mut out,
                     );
                     s.stage[k] = out;
