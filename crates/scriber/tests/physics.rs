@@ -151,8 +151,6 @@ fn rpr_description(convention: Convention) -> DhRobot {
             com: [0.0, 0.005, -0.03],
             inertia: [1e-4, 1e-4, 5e-5, 0.0, 0.0, 1e-5],
         }),
-        home: None,
-        home_deg: None,
     }
 }
 
@@ -1019,8 +1017,6 @@ fn standard_to_modified(standard: &DhRobot) -> DhRobot {
             rpy: [roll, pitch, yaw],
             ..tool
         }),
-        home: standard.home.clone(),
-        home_deg: standard.home_deg.clone(),
     }
 }
 

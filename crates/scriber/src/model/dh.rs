@@ -110,14 +110,6 @@ pub struct DhRobot {
     /// Optional tool at the last link.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tool: Option<DhTool>,
-    /// Optional home posture, one value a joint, rad or m: where inverse kinematics starts
-    /// when no guess is given (see [`Model::home`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub home: Option<Vec<f64>>,
-    /// The home posture with revolute joints in degrees (prismatic in m); give `home` or
-    /// `home_deg`, not both.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub home_deg: Option<Vec<f64>>,
 }
 
 impl DhJoint {
@@ -224,37 +216,13 @@ impl DhRobot {
             let tool_body = in_tool.transformed(&joint_from_tcp);
             bodies[n - 1] = bodies[n - 1].combined(&tool_body);
         }
-        let home = match (&self.home, &self.home_deg) {
-            (Some(_), Some(_)) => {
-                return Err(Error::InvalidModel {
-                    field: "home",
-                    problem: "give home (rad or m) or home_deg, not both".into(),
-                })
-            }
-            (Some(home), None) => Some(home.clone()),
-            (None, Some(home_deg)) => Some(
-                home_deg
-                    .iter()
-                    .zip(&self.joints)
-                    .map(|(v, row)| match row.kind {
-                        JointKind::Revolute => v.to_radians(),
-                        JointKind::Prismatic => *v,
-                    })
-                    .chain(home_deg.iter().skip(self.joints.len()).copied())
-                    .collect(),
-            ),
-            (None, None) => None,
-        };
-        let mut model = Model::new(
+        let model = Model::new(
             self.name.clone(),
             joints,
             bodies,
             joint_from_tcp,
             Vec3::from(self.gravity),
         )?;
-        if let Some(home) = home {
-            model = model.with_home(home)?;
-        }
         Ok(model.with_description(self.clone()))
     }
 }

@@ -29,29 +29,95 @@
 //!
 //! Unknown keys are an error, so a misspelt field never silently falls back to a default.
 
-use super::dh::DhRobot;
-use super::Model;
+use super::dh::{Convention, DhJoint, DhRobot, DhTool};
+use super::{JointKind, Model};
 use crate::error::{Error, Result};
+use serde::Deserialize;
 use std::path::Path;
 
-/// Parses a robot file's text. `source_name` (a path or `built-in NAME`) prefixes errors.
-///
-/// # Errors
-/// [`Error::Parse`] with the line and column of a syntax error, a missing or unknown key.
-pub fn parse(text: &str, source_name: &str) -> Result<DhRobot> {
+/// A robot file: the DH description and what only the file carries (the home posture).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotFile {
+    name: String,
+    #[serde(default)]
+    convention: Convention,
+    #[serde(default = "default_gravity")]
+    gravity: [f64; 3],
+    joints: Vec<DhJoint>,
+    #[serde(default)]
+    tool: Option<DhTool>,
+    home: Option<Vec<f64>>,
+    home_deg: Option<Vec<f64>>,
+}
+
+fn default_gravity() -> [f64; 3] {
+    [0.0, 0.0, -9.81]
+}
+
+fn read(text: &str, source_name: &str) -> Result<RobotFile> {
     toml::from_str(text).map_err(|e| Error::Parse {
         source_name: source_name.to_string(),
         message: e.to_string().trim_end().replace('\n', " "),
     })
 }
 
-/// Parses and compiles a robot file's text into a [`Model`]; model errors are prefixed with
-/// `source_name`.
+impl RobotFile {
+    fn split(self) -> (DhRobot, Option<Vec<f64>>, Option<Vec<f64>>) {
+        let robot = DhRobot {
+            name: self.name,
+            convention: self.convention,
+            gravity: self.gravity,
+            joints: self.joints,
+            tool: self.tool,
+        };
+        (robot, self.home, self.home_deg)
+    }
+}
+
+/// Parses a robot file's text. `source_name` (a path or `built-in NAME`) prefixes errors.
+/// The `home` posture, which is not part of a DH description, is checked for its syntax
+/// only; [`model_from_str`] applies it.
 ///
 /// # Errors
-/// [`Error::Parse`] for a bad file, naming the source.
+/// [`Error::Parse`] with the line and column of a syntax error, a missing or unknown key.
+pub fn parse(text: &str, source_name: &str) -> Result<DhRobot> {
+    Ok(read(text, source_name)?.split().0)
+}
+
+/// Parses and compiles a robot file's text into a [`Model`], with its `home` posture
+/// (`home` in rad or m, or `home_deg` with revolute joints in degrees); model errors are
+/// prefixed with `source_name`.
+///
+/// # Errors
+/// [`Error::Parse`] for a bad file, naming the source (and for `home`, the joint).
 pub fn model_from_str(text: &str, source_name: &str) -> Result<Model> {
-    parse(text, source_name)?.to_model().map_err(|e| match e {
+    let (robot, home, home_deg) = read(text, source_name)?.split();
+    let home = match (home, home_deg) {
+        (Some(_), Some(_)) => {
+            return Err(Error::Parse {
+                source_name: source_name.to_string(),
+                message: "give home (rad or m) or home_deg, not both".into(),
+            })
+        }
+        (Some(home), None) => Some(home),
+        (None, Some(degrees)) => Some(
+            degrees
+                .iter()
+                .enumerate()
+                .map(|(i, v)| match robot.joints.get(i).map(|j| j.kind) {
+                    Some(JointKind::Prismatic) => *v,
+                    _ => v.to_radians(),
+                })
+                .collect(),
+        ),
+        (None, None) => None,
+    };
+    let model = robot.to_model().and_then(|model| match home {
+        Some(home) => model.with_home(home),
+        None => Ok(model),
+    });
+    model.map_err(|e| match e {
         Error::Parse { .. } => e,
         other => Error::Parse {
             source_name: source_name.to_string(),

@@ -1,6 +1,7 @@
 //! Numeric inverse kinematics and the damped least-squares solve they share with the
 //! path-following integrators.
 
+use super::redundancy::NullSpace;
 use crate::algorithm;
 use crate::error::{Error, Result};
 use crate::math::{Jacobian, Mat3, Vec3};
@@ -413,80 +414,289 @@ pub struct IkTarget {
 }
 
 /// Damped least-squares (Levenberg-Marquardt style) inverse kinematics for a TCP position
-/// and tool axis, within joint limits (each iterate is clamped into them).
+/// and tool axis, within joint limits (each iterate is clamped into them), returning the
+/// solution **nearest the guess**.
 ///
-/// Starts from `guess` and, if that fails, from a fixed sequence of perturbed guesses, so
-/// the result is deterministic. Converges when the position error is below `1e-9` m and the
-/// axis error below `1e-9` rad.
+/// It descends from several starts, in a fixed order so the result is deterministic: the
+/// guess, the model's [`home`](Model::home), the middle of the limits, then guesses
+/// perturbed by growing amounts (up to half of each joint's range). Of the solutions found,
+/// it returns the one nearest the guess in the distance `sum_i ((q_i - guess_i) / h_i)^2`,
+/// `h_i` half the width of joint `i`'s range (`pi` without limits), so every joint's move
+/// counts relative to how far it can go. On an arm with more than six joints each descent
+/// also moves in the null space of the task towards the guess (and away from the limits), by
+/// the [`NullSpace`] term with the guess as the posture, and ends only once that motion has
+/// settled: the solution is the nearest one on its self-motion manifold, not just any.
+/// Converges when the position error is below `1e-9` m and the axis error below `1e-9` rad.
 ///
 /// # Errors
-/// [`Error::NoSolution`] with the best residual when no start converges (target out of
-/// reach, or only reachable outside the joint limits).
+/// [`Error::NoSolution`] when no start converges (target out of reach, or only reachable
+/// outside the joint limits), saying which start came closest, by how much, and which joints
+/// were held at a limit there.
 pub fn solve_position_and_axis(model: &Model, target: &IkTarget, guess: &[f64]) -> Result<Vec<f64>> {
     model.check_dimension("start.guess", guess)?;
     let axis = target.tool_axis.normalize();
+    let mut starts: Vec<(String, Vec<f64>)> = vec![("the guess".into(), guess.to_vec())];
+    for (name, q) in [
+        ("the home posture", model.home()),
+        ("mid-range", model.mid_range()),
+    ] {
+        if starts.iter().all(|(_, s)| *s != q) {
+            starts.push((name.into(), q));
+        }
+    }
+    let perturbed = 32 - starts.len();
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    for k in 0..perturbed {
+        let amount = (k + 1) as f64 / perturbed as f64;
+        let mut q = guess.to_vec();
+        for (i, qi) in q.iter_mut().enumerate() {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let unit = (seed >> 11) as f64 / (1u64 << 53) as f64;
+            *qi += (unit - 0.5) * 2.0 * amount * half_range(model, i);
+        }
+        starts.push((format!("perturbed guess {}", k + 1), q));
+    }
     let mut data = Data::new(model);
+    let mut nearest: Option<(f64, Vec<f64>)> = None;
+    let mut closest: Option<(usize, Descent)> = None;
+    for (index, (_, start)) in starts.iter().enumerate() {
+        let descent = descend(model, &mut data, target, &axis, start, guess);
+        if let Some(q) = &descent.solution {
+            let distance = weighted_distance(model, q, guess);
+            if nearest.as_ref().is_none_or(|(best, _)| distance < *best) {
+                nearest = Some((distance, q.clone()));
+            }
+        }
+        if closest
+            .as_ref()
+            .is_none_or(|(_, best)| descent.residual < best.residual)
+        {
+            closest = Some((index, descent));
+        }
+    }
+    if let Some((_, q)) = nearest {
+        return Ok(q);
+    }
+    let (index, closest) = closest.expect("at least one start");
+    let blocked = if closest.at_limits.is_empty() {
+        "no joint was at a limit there: the point is probably out of reach".to_string()
+    } else {
+        let names: Vec<String> = closest.at_limits.iter().map(|i| (i + 1).to_string()).collect();
+        let who = match names.as_slice() {
+            [one] => format!("joint {one} was held at a limit"),
+            [rest @ .., last] => format!("joints {} and {last} were held at their limits", rest.join(", ")),
+            [] => unreachable!("not empty"),
+        };
+        format!(
+            "{who} there: the limits blocked it (the point may be reachable only outside them), \
+             or the point is out of reach"
+        )
+    };
+    Err(Error::NoSolution(format!(
+        "inverse kinematics found no joint angles within the limits that put the TCP at \
+         ({:.4}, {:.4}, {:.4}) m with the pen along ({:.3}, {:.3}, {:.3}); of {} starts the closest \
+         was {} (start {}), with a residual of {:.3e} (m or rad); {blocked}",
+        target.position.x,
+        target.position.y,
+        target.position.z,
+        axis.x,
+        axis.y,
+        axis.z,
+        starts.len(),
+        starts[index].0,
+        index + 1,
+        closest.residual
+    )))
+}
+
+/// Half the width of a joint's range, `pi` without limits (a revolute joint's half turn).
+fn half_range(model: &Model, i: usize) -> f64 {
+    model.joints()[i].limits.map_or(std::f64::consts::PI, |[lo, hi]| {
+        (0.5 * (hi - lo)).min(std::f64::consts::PI)
+    })
+}
+
+/// `sum_i ((a_i - b_i) / h_i)^2`, `h_i` from [`half_range`].
+fn weighted_distance(model: &Model, a: &[f64], b: &[f64]) -> f64 {
+    (0..model.dof())
+        .map(|i| ((a[i] - b[i]) / half_range(model, i).max(1e-9)).powi(2))
+        .sum()
+}
+
+/// What one descent found.
+struct Descent {
+    /// The converged joint angles, wrapped, if it converged.
+    solution: Option<Vec<f64>>,
+    /// The smallest residual met (m or rad).
+    residual: f64,
+    /// Joints held at a limit at that smallest residual (0-based).
+    at_limits: Vec<usize>,
+}
+
+/// One damped least-squares descent from `start`; on redundant arms with a null-space pull
+/// towards `posture`.
+fn descend(
+    model: &Model,
+    data: &mut Data,
+    target: &IkTarget,
+    axis: &Vec3,
+    start: &[f64],
+    posture: &[f64],
+) -> Descent {
+    let n = model.dof();
     let solve = DampedSolve {
         cutoff: 1e-7,
         singular_threshold: 1e-2,
         damping: 0.05,
     };
-    let mut scratch = SolveScratch::new(model.dof());
-    let mut best = (f64::INFINITY, guess.to_vec());
-    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
-    for attempt in 0..32 {
-        let mut q = guess.to_vec();
-        if attempt > 0 {
-            for (i, qi) in q.iter_mut().enumerate() {
-                seed = seed
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                let unit = (seed >> 11) as f64 / (1u64 << 53) as f64;
-                let span = model.joints()[i]
-                    .limits
-                    .map_or(std::f64::consts::PI, |[lo, hi]| (hi - lo).min(6.3) / 2.0);
-                *qi += (unit - 0.5) * span;
+    // Per iteration (not per second): a fifth of the way to the posture's minimum each step.
+    let null_space = (n > 6).then_some(NullSpace {
+        gain: 0.2,
+        limit_weight: 0.1,
+        posture_weight: 1.0,
+    });
+    let mut scratch = SolveScratch::new(n);
+    let mut q = start.to_vec();
+    let mut qd = vec![0.0; n];
+    let mut z = vec![0.0; n];
+    let mut best = Descent {
+        solution: None,
+        residual: f64::INFINITY,
+        at_limits: Vec::new(),
+    };
+    let iterations = if null_space.is_some() { 600 } else { 200 };
+    for _ in 0..iterations {
+        clamp_to_limits(model, &mut q);
+        algorithm::jacobian(model, data, &q);
+        let tcp = data.base_from_tcp;
+        let dp = target.position - tcp.translation;
+        let tool_z: Vec3 = tcp.rotation.column(2).into_owned();
+        let dw = tool_z.cross(axis);
+        let residual = dp.norm().max(dw.norm() + (1.0 - tool_z.dot(axis)).max(0.0));
+        if residual < best.residual {
+            best.residual = residual;
+            best.at_limits = (0..n)
+                .filter(|&i| {
+                    model.joints()[i]
+                        .limits
+                        .is_some_and(|[lo, hi]| q[i] <= lo || q[i] >= hi)
+                })
+                .collect();
+        }
+        let on_target = dp.norm() < 1e-9 && dw.norm() < 1e-9 && tool_z.dot(axis) > 0.0;
+        // A pen pointing the wrong way needs a big turn: ask for a quarter turn at most.
+        let dw = if tool_z.dot(axis) < 0.0 && dw.norm() < 1e-6 {
+            tcp.rotation.column(0).into_owned() * 1.5
+        } else if tool_z.dot(axis) < 0.0 {
+            dw.normalize() * 1.5
+        } else {
+            dw
+        };
+        let step = dp.norm().max(dw.norm());
+        let scale = if step > 0.2 { 0.2 / step } else { 1.0 };
+        let xd = Vector6::new(dp.x, dp.y, dp.z, dw.x, dw.y, dw.z) * scale;
+        match &null_space {
+            None => {
+                if on_target {
+                    best.solution = Some(finished(model, q));
+                    return best;
+                }
+                z.fill(0.0);
+                step_within_limits(
+                    model,
+                    &solve,
+                    &data.jacobian,
+                    &xd,
+                    &q,
+                    &mut z,
+                    &mut qd,
+                    &mut scratch,
+                );
+            }
+            Some(null_space) => {
+                null_space.motion(model, posture, &q, &mut z);
+                step_within_limits(
+                    model,
+                    &solve,
+                    &data.jacobian,
+                    &xd,
+                    &q,
+                    &mut z,
+                    &mut qd,
+                    &mut scratch,
+                );
+                // Done when on target and the self-motion has settled (or is held by a limit).
+                let mut free_step = qd.clone();
+                let mut moved = q.clone();
+                for (m, d) in moved.iter_mut().zip(&qd) {
+                    *m += d;
+                }
+                clamp_to_limits(model, &mut moved);
+                for i in 0..n {
+                    free_step[i] = moved[i] - q[i];
+                }
+                let settled = free_step.iter().map(|v| v * v).sum::<f64>().sqrt() < 1e-9;
+                if on_target && settled {
+                    best.solution = Some(finished(model, q));
+                    return best;
+                }
             }
         }
-        let mut qd = vec![0.0; model.dof()];
-        for _ in 0..200 {
-            clamp_to_limits(model, &mut q);
-            algorithm::jacobian(model, &mut data, &q);
-            let tcp = data.base_from_tcp;
-            let dp = target.position - tcp.translation;
-            let z: Vec3 = tcp.rotation.column(2).into_owned();
-            let dw = z.cross(&axis);
-            let residual = dp.norm().max(dw.norm() + (1.0 - z.dot(&axis)).max(0.0));
-            if residual < best.0 {
-                best = (residual, q.clone());
+        for (qi, dqi) in q.iter_mut().zip(&qd) {
+            *qi += dqi;
+        }
+    }
+    best
+}
+
+/// The step `qd = J^+ (xd - J z) + z` with the joints held at a limit that it would push
+/// further out taken out of the solve (their Jacobian column and `z` set to zero, so the
+/// other joints make up for them), repeated until no such joint is left: clamping alone
+/// would leave the descent stuck against the limit.
+#[allow(clippy::too_many_arguments)]
+fn step_within_limits(
+    model: &Model,
+    solve: &DampedSolve,
+    jacobian: &Jacobian,
+    xd: &Vector6<f64>,
+    q: &[f64],
+    z: &mut [f64],
+    qd: &mut [f64],
+    scratch: &mut SolveScratch,
+) {
+    solve.solve_with_null_space(jacobian, xd, z, qd, scratch);
+    let mut held: Option<Jacobian> = None;
+    for _ in 0..model.dof() {
+        let mut changed = false;
+        for (i, joint) in model.joints().iter().enumerate() {
+            let Some([lo, hi]) = joint.limits else { continue };
+            let out = (q[i] <= lo && qd[i] < 0.0) || (q[i] >= hi && qd[i] > 0.0);
+            let j = held.get_or_insert_with(|| jacobian.clone());
+            if out && j.column(i).iter().any(|v| *v != 0.0) {
+                j.column_mut(i).fill(0.0);
+                z[i] = 0.0;
+                changed = true;
             }
-            if dp.norm() < 1e-9 && dw.norm() < 1e-9 && z.dot(&axis) > 0.0 {
-                wrap_revolute_angles(model, &mut q);
-                return Ok(q);
-            }
-            // A pen pointing the wrong way needs a big turn: ask for a quarter turn at most.
-            let dw = if z.dot(&axis) < 0.0 && dw.norm() < 1e-6 {
-                tcp.rotation.column(0).into_owned() * 1.5
-            } else if z.dot(&axis) < 0.0 {
-                dw.normalize() * 1.5
-            } else {
-                dw
-            };
-            let step = dp.norm().max(dw.norm());
-            let scale = if step > 0.2 { 0.2 / step } else { 1.0 };
-            let xd = Vector6::new(dp.x, dp.y, dp.z, dw.x, dw.y, dw.z) * scale;
-            solve.solve(&data.jacobian, &xd, &mut qd, &mut scratch);
-            for (qi, dqi) in q.iter_mut().zip(&qd) {
-                *qi += dqi;
+        }
+        if !changed {
+            break;
+        }
+        let j = held.as_ref().expect("set when a joint is held");
+        solve.solve_with_null_space(j, xd, z, qd, scratch);
+        for (i, joint) in model.joints().iter().enumerate() {
+            if joint.limits.is_some() && j.column(i).iter().all(|v| *v == 0.0) {
+                qd[i] = 0.0;
             }
         }
     }
-    Err(Error::NoSolution(format!(
-        "inverse kinematics found no joint angles within the limits that put the TCP at \
-         ({:.4}, {:.4}, {:.4}) m with the pen along ({:.3}, {:.3}, {:.3}); best residual {:.3e} \
-         (m or rad): the point is probably out of reach",
-        target.position.x, target.position.y, target.position.z, axis.x, axis.y, axis.z, best.0
-    )))
+}
+
+/// A converged solution with revolute angles brought into `(-pi, pi]` where the limits allow.
+fn finished(model: &Model, mut q: Vec<f64>) -> Vec<f64> {
+    wrap_revolute_angles(model, &mut q);
+    q
 }
 
 /// Brings revolute angles into `(-pi, pi]` where that stays within the limits: the same

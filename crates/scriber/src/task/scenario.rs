@@ -45,9 +45,9 @@
 //! cutoff = 1e-7                      # relative rank cutoff
 //! tracking_tolerance = 0.001         # m
 //! null_space = true                  # arms with > 6 joints: use the spare freedom to stay
-//! null_space_gain = 1.0              # near mid-range and the start posture (see
+//! null_space_gain = 3.0              # near mid-range and the start posture (see
 //! null_space_limit_weight = 1.0      # task::redundancy for what is minimised); no effect
-//! null_space_posture_weight = 1.0    # on arms of 6 joints or fewer
+//! null_space_posture_weight = 0.1    # on arms of 6 joints or fewer
 //! ```
 
 use super::drawing::{Path, Point2, Shape};
