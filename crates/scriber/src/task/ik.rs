@@ -422,10 +422,12 @@ pub struct IkTarget {
 /// perturbed by growing amounts (up to half of each joint's range). Of the solutions found,
 /// it returns the one nearest the guess in the distance `sum_i ((q_i - guess_i) / h_i)^2`,
 /// `h_i` half the width of joint `i`'s range (`pi` without limits), so every joint's move
-/// counts relative to how far it can go. On an arm with more than six joints each descent
-/// also moves in the null space of the task towards the guess (and away from the limits), by
-/// the [`NullSpace`] term with the guess as the posture, and ends only once that motion has
-/// settled: the solution is the nearest one on its self-motion manifold, not just any.
+/// counts relative to how far it can go. The target fixes five numbers (the position and
+/// the pen's direction; the turn about the pen is free), so an arm of six or more joints has
+/// a family of solutions through each one found: each descent also moves in the null space
+/// of the task towards the guess (and away from the limits), by the [`NullSpace`] term with
+/// the guess as the posture, and ends only once that motion has settled, on the member of
+/// the family nearest the guess, not just any.
 /// Converges when the position error is below `1e-9` m and the axis error below `1e-9` rad.
 ///
 /// # Errors
@@ -535,8 +537,10 @@ struct Descent {
     at_limits: Vec<usize>,
 }
 
-/// One damped least-squares descent from `start`; on redundant arms with a null-space pull
-/// towards `posture`.
+/// One damped least-squares descent from `start`. The task is five-dimensional (the turn
+/// about the pen's axis is free: the angular rows of `J` are projected off the axis), so an
+/// arm of six or more joints has spare freedom, spent on a null-space pull towards
+/// `posture`.
 fn descend(
     model: &Model,
     data: &mut Data,
@@ -552,7 +556,7 @@ fn descend(
         damping: 0.05,
     };
     // Per iteration (not per second): a fifth of the way to the posture's minimum each step.
-    let null_space = (n > 6).then_some(NullSpace {
+    let null_space = (n > 5).then_some(NullSpace {
         gain: 0.2,
         limit_weight: 0.1,
         posture_weight: 1.0,
@@ -570,6 +574,11 @@ fn descend(
     for _ in 0..iterations {
         clamp_to_limits(model, &mut q);
         algorithm::jacobian(model, data, &q);
+        let mut task_jacobian = data.jacobian.clone();
+        for mut column in task_jacobian.column_iter_mut() {
+            let along = axis.dot(&column.fixed_rows::<3>(3));
+            column.fixed_rows_mut::<3>(3).axpy(-along, axis, 1.0);
+        }
         let tcp = data.base_from_tcp;
         let dp = target.position - tcp.translation;
         let tool_z: Vec3 = tcp.rotation.column(2).into_owned();
@@ -600,14 +609,14 @@ fn descend(
         match &null_space {
             None => {
                 if on_target {
-                    best.solution = Some(finished(model, q));
+                    best.solution = Some(finished(model, q, posture));
                     return best;
                 }
                 z.fill(0.0);
                 step_within_limits(
                     model,
                     &solve,
-                    &data.jacobian,
+                    &task_jacobian,
                     &xd,
                     &q,
                     &mut z,
@@ -620,7 +629,7 @@ fn descend(
                 step_within_limits(
                     model,
                     &solve,
-                    &data.jacobian,
+                    &task_jacobian,
                     &xd,
                     &q,
                     &mut z,
@@ -639,7 +648,7 @@ fn descend(
                 }
                 let settled = free_step.iter().map(|v| v * v).sum::<f64>().sqrt() < 1e-9;
                 if on_target && settled {
-                    best.solution = Some(finished(model, q));
+                    best.solution = Some(finished(model, q, posture));
                     return best;
                 }
             }
@@ -693,27 +702,28 @@ fn step_within_limits(
     }
 }
 
-/// A converged solution with revolute angles brought into `(-pi, pi]` where the limits allow.
-fn finished(model: &Model, mut q: Vec<f64>) -> Vec<f64> {
-    wrap_revolute_angles(model, &mut q);
-    q
-}
-
-/// Brings revolute angles into `(-pi, pi]` where that stays within the limits: the same
-/// pose, with the joint angles a person expects.
-fn wrap_revolute_angles(model: &Model, q: &mut [f64]) {
-    use std::f64::consts::{PI, TAU};
-    for (qi, joint) in q.iter_mut().zip(model.joints()) {
+/// A converged solution with each revolute angle moved by whole turns to the value nearest
+/// `reference` (the guess) that stays within the limits: the same pose, with the joint angles
+/// the guess asked for (a joint with a +-360 deg range has two choices for every pose).
+fn finished(model: &Model, mut q: Vec<f64>, reference: &[f64]) -> Vec<f64> {
+    use std::f64::consts::TAU;
+    for ((qi, joint), r) in q.iter_mut().zip(model.joints()).zip(reference) {
         if joint.kind != crate::model::JointKind::Revolute {
             continue;
         }
-        let wrapped = *qi - TAU * ((*qi + PI) / TAU).floor();
-        let wrapped = if wrapped <= -PI { wrapped + TAU } else { wrapped };
-        let inside = joint.limits.is_none_or(|[lo, hi]| wrapped >= lo && wrapped <= hi);
-        if inside {
-            *qi = wrapped;
+        let nearest = *qi - TAU * ((*qi - r) / TAU).round();
+        let mut best = *qi;
+        for candidate in [nearest - TAU, nearest, nearest + TAU] {
+            let inside = joint
+                .limits
+                .is_none_or(|[lo, hi]| candidate >= lo && candidate <= hi);
+            if inside && (candidate - r).abs() < (best - r).abs() {
+                best = candidate;
+            }
         }
+        *qi = best;
     }
+    q
 }
 
 fn clamp_to_limits(model: &Model, q: &mut [f64]) {
