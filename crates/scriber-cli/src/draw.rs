@@ -4,6 +4,7 @@ use crate::cli::DrawArgs;
 use crate::output::{write_atomic, write_atomic_with};
 use crate::plot;
 use anyhow::{Context, Result};
+use scriber::task::redundancy::{joint_limit_margins, worst_joint_limit_margin};
 use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{simulate, Dynamics, Integrator, Sample, Task};
 use scriber::task::summary::{JointStats, Summary};
@@ -201,6 +202,7 @@ fn summary_json(scenario: &Scenario, summary: &Summary, seconds: f64) -> Value {
         "rated_torque": summary.rated,
         "torque_margin": summary.torque_margin(),
         "torque_utilisation": summary.torque_utilisation(),
+        "joint_limit_margin": joint_limit_margins(&task.model, summary),
         "tracking": {
             "max_error": summary.max_tracking_error,
             "max_error_time_s": summary.max_tracking_error_time,
@@ -281,6 +283,10 @@ fn print_summary(scenario: &Scenario, summary: &Summary) {
         summary.end_error * 1e3,
         summary.max_orientation_error.to_degrees()
     );
+    if let Some((joint, margin)) = worst_joint_limit_margin(&task.model, summary) {
+        let unit = task.model.joints()[joint - 1].kind.position_unit();
+        println!("joint limits: worst margin {margin:.4} {unit} (joint {joint}; negative: a limit was crossed)");
+    }
     for w in &summary.warnings {
         eprintln!("warning: {w}");
     }
