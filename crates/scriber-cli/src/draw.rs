@@ -285,7 +285,9 @@ fn print_summary(scenario: &Scenario, summary: &Summary) {
     );
     if let Some((joint, margin)) = worst_joint_limit_margin(&task.model, summary) {
         let unit = task.model.joints()[joint - 1].kind.position_unit();
-        println!("joint limits: worst margin {margin:.4} {unit} (joint {joint}; negative: a limit was crossed)");
+        println!(
+            "joint limits: worst margin {margin:.4} {unit} (joint {joint}; negative: a limit was crossed)"
+        );
     }
     for w in &summary.warnings {
         eprintln!("warning: {w}");

@@ -1086,6 +1086,62 @@ fn every_example_scenario_runs_and_writes_all_outputs() {
     assert_eq!(strip(report_file.summary()), strip(report.summary()));
 }
 
+/// The Panda example started with joint 7 at 150 deg (0.28 rad from its limit): with the
+/// minimum-norm rates joint 7 passes its limit, which `--strict` fails naming the joint,
+/// time and segment; with the null-space term (the default) the same start stays inside.
+#[test]
+fn strict_exits_1_on_a_joint_limit_and_the_null_space_term_avoids_it() {
+    let dir = temp_dir();
+    let urdf = examples_dir().join("urdf/panda.urdf");
+    let text = std::fs::read_to_string(examples_dir().join("whiteboard-panda.toml"))
+        .expect("the Panda example")
+        .replace(
+            "robot = \"urdf/panda.urdf\"",
+            &format!("robot = {:?}", path_arg(&urdf)),
+        )
+        .replace(
+            "on_wall = true",
+            "on_wall = true\nguess_deg = [0, -15, 0, -80, 0, 150, 150]\n#",
+        );
+    let near_limit = dir.path().join("near-limit.toml");
+    std::fs::write(&near_limit, &text).expect("a scenario");
+    let minimum_norm = dir.path().join("minimum-norm.toml");
+    std::fs::write(
+        &minimum_norm,
+        text.replace("# null_space = false", "null_space = false\n#"),
+    )
+    .expect("a scenario");
+
+    let strict = draw_run(&[&path_arg(&minimum_norm), "--strict", "--no-plots"]);
+    assert_no_panic(&strict.output);
+    let stderr = stderr_of(&strict.output);
+    assert_eq!(strict.output.status.code(), Some(1), "stderr:\n{stderr}");
+    assert!(stderr.contains("joint limit: joint 7 first at t = "), "{stderr}");
+    assert!(stderr.contains("(segment 1)"), "{stderr}");
+    let summary = strict.summary();
+    let violations = key(&summary, "violations").as_array().expect("a list");
+    assert!(
+        violations
+            .iter()
+            .any(|v| v["kind"] == "joint limit" && v["joint"] == 7),
+        "{violations:?}"
+    );
+    let margins = key(&summary, "joint_limit_margin").as_array().expect("a list");
+    assert!(margins[6].as_f64().expect("a margin") < 0.0, "{margins:?}");
+
+    let kept = draw_run(&[&path_arg(&near_limit), "--strict", "--no-plots"]);
+    assert_success(&kept.output);
+    let margins = key(&kept.summary(), "joint_limit_margin")
+        .as_array()
+        .expect("a list")
+        .clone();
+    assert!(
+        margins.iter().all(|m| m.as_f64().expect("a margin") > 0.0),
+        "{margins:?}"
+    );
+    assert!(stdout_of(&kept.output).contains("joint limits: worst margin"));
+}
+
 #[test]
 fn strict_exits_1_naming_the_joint_and_rated_torque() {
     let scenario = path_arg(&fixture("crushing-ur3.toml"));
