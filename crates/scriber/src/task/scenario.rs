@@ -732,6 +732,33 @@ mod tests {
     }
 
     #[test]
+    fn null_space_keys_are_read_and_checked() {
+        let s = parse("").unwrap();
+        assert_eq!(s.task.null_space, Some(NullSpace::default()));
+        let s = parse("[solver]\nnull_space_gain = 2.0\nnull_space_posture_weight = 0.5\n").unwrap();
+        let settings = s.task.null_space.unwrap();
+        assert_eq!(
+            (settings.gain, settings.limit_weight, settings.posture_weight),
+            (2.0, 1.0, 0.5)
+        );
+        assert_eq!(
+            parse("[solver]\nnull_space = false\n").unwrap().task.null_space,
+            None
+        );
+        let err = parse("[solver]\nnull_space_gain = -1.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("solver.null_space_gain"), "{err}");
+        let err = parse("[solver]\nnull_space = false\nnull_space_gain = 1.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("solver.null_space") && err.contains("no effect"),
+            "{err}"
+        );
+    }
+
+    #[test]
     fn on_wall_start_solves_ik_onto_the_first_point() {
         let text = "robot = \"ur5e\"\n[start]\non_wall = true\nguess_deg = [0, -90, 90, -90, -90, 0]\n\
                     [wall]\npoint = [-0.5, -0.1, 0.4]\n[[drawing.shapes]]\nshape = \"circle\"\nradius = 0.05\n";
