@@ -285,42 +285,52 @@ fn six_joint_runs_are_identical_with_and_without_the_term() {
 
 /// Inverse kinematics returns the solution nearest the guess: from a guess near a known
 /// solution it lands no farther from the guess than that solution is (the null-space pull
-/// slides it along the self-motion towards the guess), inside the limits, on target.
+/// slides it along its family of solutions towards the guess), inside the limits, on target.
+/// On the Panda (7 joints) and on a UR5e (6 joints, free to turn about the pen).
 #[test]
 fn ik_returns_the_solution_nearest_the_guess() {
-    let model = panda();
-    let mut d = Data::new(&model);
-    let tcp = *algorithm::forward_kinematics(&model, &mut d, &POSE);
-    let target = IkTarget {
-        position: tcp.translation,
-        tool_axis: tcp.rotation.column(2).into_owned(),
-    };
-    let guess: Vec<f64> = POSE
-        .iter()
-        .zip([0.1, -0.08, 0.12, 0.05, -0.1, 0.07, 0.09])
-        .map(|(q, e)| q + e)
-        .collect();
-    let q = ik::solve_position_and_axis(&model, &target, &guess).unwrap();
-    let reached = algorithm::forward_kinematics(&model, &mut d, &q);
-    assert!((reached.translation - target.position).norm() < 1e-8);
-    assert!((reached.rotation.column(2) - target.tool_axis).norm() < 1e-8);
-    for (i, joint) in model.joints().iter().enumerate() {
-        let [lo, hi] = joint.limits.unwrap();
-        assert!(q[i] >= lo && q[i] <= hi, "joint {} at {}", i + 1, q[i]);
+    let ur5e_pose = [0.3, -1.2, 1.4, -1.7, -1.4, 0.2];
+    for (model, pose) in [
+        (panda(), POSE.to_vec()),
+        (catalog::load("ur5e").unwrap(), ur5e_pose.to_vec()),
+    ] {
+        let name = model.name().to_string();
+        let mut d = Data::new(&model);
+        let tcp = *algorithm::forward_kinematics(&model, &mut d, &pose);
+        let target = IkTarget {
+            position: tcp.translation,
+            tool_axis: tcp.rotation.column(2).into_owned(),
+        };
+        let guess: Vec<f64> = pose
+            .iter()
+            .zip([0.1, -0.08, 0.12, 0.05, -0.1, 0.07, 0.09])
+            .map(|(q, e)| q + e)
+            .collect();
+        let q = ik::solve_position_and_axis(&model, &target, &guess).unwrap();
+        let reached = algorithm::forward_kinematics(&model, &mut d, &q);
+        assert!((reached.translation - target.position).norm() < 1e-8, "{name}");
+        assert!(
+            (reached.rotation.column(2) - target.tool_axis).norm() < 1e-8,
+            "{name}"
+        );
+        for (i, joint) in model.joints().iter().enumerate() {
+            let [lo, hi] = joint.limits.unwrap();
+            assert!(q[i] >= lo && q[i] <= hi, "{name}: joint {} at {}", i + 1, q[i]);
+        }
+        let distance = |a: &[f64]| {
+            a.iter()
+                .zip(&guess)
+                .map(|(x, y)| (x - y).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        assert!(
+            distance(&q) <= distance(&pose),
+            "{name}: {} from the guess, the known solution {}",
+            distance(&q),
+            distance(&pose)
+        );
     }
-    let distance = |a: &[f64]| {
-        a.iter()
-            .zip(&guess)
-            .map(|(x, y)| (x - y).powi(2))
-            .sum::<f64>()
-            .sqrt()
-    };
-    assert!(
-        distance(&q) <= distance(&POSE),
-        "{} from the guess, the known solution {}",
-        distance(&q),
-        distance(&POSE)
-    );
 }
 
 #[test]
