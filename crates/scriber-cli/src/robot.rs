@@ -34,10 +34,9 @@ pub fn run(action: RobotAction) -> Result<ExitCode> {
         )?),
         RobotAction::Export { robot } => {
             let model = catalog::resolve(&robot)?;
-            let description = model
-                .description()
+            let text = robot_file::model_to_toml(&model)
                 .ok_or_else(|| anyhow::anyhow!("{robot}: this model has no DH description to export"))?;
-            print!("{}", robot_file::to_toml(description));
+            print!("{text}");
             Ok(ExitCode::SUCCESS)
         }
     }

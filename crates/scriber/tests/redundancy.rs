@@ -86,6 +86,17 @@ fn home_in_degrees_equals_home_in_radians_and_outside_the_limits_is_an_error() {
     assert_eq!(catalog::load("ur5e").unwrap().home(), vec![0.0; 6]);
 }
 
+/// A robot file written back out keeps its home and reads back to the same model.
+#[test]
+fn a_written_robot_file_keeps_its_home() {
+    let model = panda();
+    let text = robot_file::model_to_toml(&model).unwrap();
+    assert!(text.contains("home = ["), "{text}");
+    let back = robot_file::model_from_str(&text, "written.toml").unwrap();
+    assert_eq!(back, model);
+    assert_eq!(back.given_home(), Some(model.home().as_slice()));
+}
+
 /// `qd = J^+ (xd - J z) + z` must still give `J qd = xd`, and differ from the minimum-norm
 /// rates by exactly the null-space projection of `z`.
 #[test]

@@ -380,6 +380,11 @@ impl Model {
         }
     }
 
+    /// The home posture given with the model (robot file `home`), if one was.
+    pub fn given_home(&self) -> Option<&[f64]> {
+        self.home.as_deref()
+    }
+
     /// The middle of each joint's limits, zero for a joint without limits.
     pub fn mid_range(&self) -> Vec<f64> {
         self.joints

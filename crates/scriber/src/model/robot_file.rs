@@ -32,7 +32,7 @@
 use super::dh::{Convention, DhJoint, DhRobot, DhTool};
 use super::{JointKind, Model};
 use crate::error::{Error, Result};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// A robot file: the DH description and what only the file carries (the home posture).
@@ -143,4 +143,31 @@ pub fn load(path: &Path) -> Result<Model> {
 /// (floats are printed with round-trip precision).
 pub fn to_toml(robot: &DhRobot) -> String {
     toml::to_string(robot).expect("a DhRobot always serializes")
+}
+
+/// Writes a model that came from a DH description as a robot file, with its `home` when
+/// one was given: [`model_from_str`] reads it back to the same model. `None` for a model
+/// without a DH description (a URDF).
+pub fn model_to_toml(model: &Model) -> Option<String> {
+    #[derive(Serialize)]
+    struct Out<'a> {
+        name: &'a str,
+        convention: Convention,
+        gravity: [f64; 3],
+        #[serde(skip_serializing_if = "Option::is_none")]
+        home: Option<&'a [f64]>,
+        joints: &'a [DhJoint],
+        #[serde(skip_serializing_if = "Option::is_none")]
+        tool: Option<&'a DhTool>,
+    }
+    let robot = model.description()?;
+    let out = Out {
+        name: &robot.name,
+        convention: robot.convention,
+        gravity: robot.gravity,
+        home: model.given_home(),
+        joints: &robot.joints,
+        tool: robot.tool.as_ref(),
+    };
+    Some(toml::to_string(&out).expect("a robot file always serializes"))
 }
