@@ -86,6 +86,31 @@ fn home_in_degrees_equals_home_in_radians_and_outside_the_limits_is_an_error() {
     assert_eq!(catalog::load("ur5e").unwrap().home(), vec![0.0; 6]);
 }
 
+/// A null-space gain too high for the sampling rate is refused, naming the key.
+#[test]
+fn a_null_space_gain_that_would_overshoot_is_refused() {
+    let text = std::fs::read_to_string(data("whiteboard_panda_mdh.toml")).unwrap();
+    let panda = panda();
+    let stiffness = NullSpace::default().stiffness(&panda);
+    // Joint 4 has the narrowest range: limit_weight / h^2 + posture_weight.
+    let h4 = 0.5 * (3.0718 - 0.0698);
+    assert!((stiffness - (1.0 / (h4 * h4) + 0.1)).abs() < 1e-12, "{stiffness}");
+    let gain = 1.01 / (stiffness * 0.01); // 100 Hz
+    let bad = text.replace("[solver]\n", &format!("[solver]\nnull_space_gain = {gain}\n"));
+    let err = Scenario::from_str(&bad, "fast.toml", &data(""), "fast")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("fast.toml") && err.contains("solver.null_space_gain"),
+        "{err}"
+    );
+    let fine = text.replace(
+        "[solver]\n",
+        &format!("[solver]\nnull_space_gain = {}\n", 0.9 * gain / 1.01),
+    );
+    assert!(Scenario::from_str(&fine, "fine.toml", &data(""), "fine").is_ok());
+}
+
 /// A robot file written back out keeps its home and reads back to the same model.
 #[test]
 fn a_written_robot_file_keeps_its_home() {

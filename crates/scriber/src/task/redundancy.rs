@@ -25,6 +25,10 @@
 //! exactly and `H` goes down as fast as the task allows. Near a singularity the damped `J^+`
 //! lets a little of the null-space motion into the task, like the damping itself.
 //!
+//! Each sample steps the descent by `dt`; it is stable while `gain * dt` times the largest
+//! curvature of `H` ([`NullSpace::stiffness`]) stays below 1 (a scenario file with more is
+//! refused; the defaults give 0.016 on a Panda sampled at 100 Hz).
+//!
 //! Six joints or fewer have no spare freedom; the term is then not applied at all, and the
 //! solve is exactly the minimum-norm one.
 
@@ -85,6 +89,18 @@ impl NullSpace {
                 *g += self.limit_weight * (q[i] - middle) / (half * half);
             }
         }
+    }
+
+    /// The largest curvature of `H`, `max_i (limit_weight / h_i^2 + posture_weight)` (its
+    /// Hessian is diagonal): a step `dt` of the descent is stable while
+    /// `gain * dt * stiffness < 1`, which scenario files check.
+    pub fn stiffness(&self, model: &Model) -> f64 {
+        (0..model.dof())
+            .map(|i| {
+                self.posture_weight
+                    + range(model, i).map_or(0.0, |(_, half)| self.limit_weight / (half * half))
+            })
+            .fold(0.0, f64::max)
     }
 
     /// The joint rates `z = -gain grad H(q)` that the rate solve projects on the null space.

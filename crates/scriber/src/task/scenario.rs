@@ -661,6 +661,26 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
         )?,
     };
     let null_space = s.null_space.unwrap_or(true).then_some(null_space_settings);
+    if let Some(settings) = null_space.filter(|_| model.dof() > 6) {
+        // The descent of H is a discrete gradient step: it overshoots once gain * dt times
+        // H's largest curvature reaches 1.
+        let curvature = settings.stiffness(&model);
+        let smallest_dt = schedule
+            .segments
+            .iter()
+            .map(|seg| seg.dt())
+            .fold(f64::INFINITY, f64::min);
+        if settings.gain * curvature * smallest_dt >= 1.0 {
+            return Err(invalid(
+                "solver.null_space_gain",
+                format!(
+                    "gain x largest curvature x step = {:.3} must stay below 1 for the null-space descent \
+                     to converge without overshoot (step {smallest_dt} s): lower the gain or sample faster",
+                    settings.gain * curvature * smallest_dt
+                ),
+            ));
+        }
+    }
     if s.null_space == Some(false)
         && (s.null_space_gain.is_some()
             || s.null_space_limit_weight.is_some()
