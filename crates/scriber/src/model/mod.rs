@@ -225,6 +225,8 @@ pub struct Model {
     split_inertias: Vec<SplitInertia>,
     /// Capsule radius of each link for the wall clearance check, m (`None`: the default).
     link_radii: Vec<Option<f64>>,
+    /// A home posture given with the model (robot file `home`), if any.
+    home: Option<Vec<f64>>,
 }
 
 impl Model {
@@ -344,6 +346,7 @@ impl Model {
             tcp_rotation,
             split_inertias,
             link_radii: vec![None; n_joints],
+            home: None,
         })
     }
 
@@ -369,6 +372,54 @@ impl Model {
     /// clearance check's default).
     pub fn link_radii(&self) -> &[Option<f64>] {
         &self.link_radii
+    }
+
+    /// Gives the model a home posture (one value a joint, rad or m, inside the limits),
+    /// returned by [`Model::home`].
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] for the wrong number of values, [`Error::InvalidJoint`] naming
+    /// the joint whose value is not finite or lies outside its limits.
+    pub fn with_home(mut self, home: Vec<f64>) -> Result<Model> {
+        self.check_dimension("home", &home)?;
+        for (i, (value, joint)) in home.iter().zip(&self.joints).enumerate() {
+            let inside = joint.limits.is_none_or(|[lo, hi]| *value >= lo && *value <= hi);
+            if !value.is_finite() || !inside {
+                return Err(Error::InvalidJoint {
+                    joint: i + 1,
+                    field: "home",
+                    problem: format!(
+                        "must be a finite value inside the joint's limits {:?}, got {value}",
+                        joint.limits
+                    ),
+                });
+            }
+        }
+        self.home = Some(home);
+        Ok(self)
+    }
+
+    /// The arm's default posture, where inverse kinematics starts without a guess: the
+    /// `home` given with the model, else the middle of each joint's limits (zero for a joint
+    /// without limits).
+    pub fn home(&self) -> Vec<f64> {
+        match &self.home {
+            Some(home) => home.clone(),
+            None => self.mid_range(),
+        }
+    }
+
+    /// The home posture given with the model (robot file `home`), if one was.
+    pub fn given_home(&self) -> Option<&[f64]> {
+        self.home.as_deref()
+    }
+
+    /// The middle of each joint's limits, zero for a joint without limits.
+    pub fn mid_range(&self) -> Vec<f64> {
+        self.joints
+            .iter()
+            .map(|j| j.limits.map_or(0.0, |[lo, hi]| 0.5 * (lo + hi)))
+            .collect()
     }
 
     /// Attaches the DH description this model was compiled from (for display and export).

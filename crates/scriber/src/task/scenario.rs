@@ -16,7 +16,8 @@
 //! [start]
 //! joints_deg = [0, 0, 90, -90, 0, 0] # or joints = [...] in rad/m, or on_wall = true
 //! # on_wall = true                   # solve IK: pen tip at the drawing's first point, pen
-//! # guess_deg = [...]                # along -normal, starting from this guess
+//! # guess_deg = [...]                # along -normal, starting from this guess (or
+//! #                                  # guess = [...] in rad/m; default: the robot's home)
 //!
 //! [wall]
 //! # point = [x, y, z]                # default: the pen tip at the start joints
@@ -54,10 +55,15 @@
 //! damping = 0.01                     # largest damping
 //! cutoff = 1e-7                      # relative rank cutoff
 //! tracking_tolerance = 0.001         # m
+//! null_space = true                  # arms with > 6 joints: use the spare freedom to stay
+//! null_space_gain = 3.0              # near mid-range and the start posture (see
+//! null_space_limit_weight = 1.0      # task::redundancy for what is minimised); no effect
+//! null_space_posture_weight = 0.1    # on arms of 6 joints or fewer
 //! ```
 
 use super::drawing::{Path, Point2, Shape};
 use super::ik::{self, DampedSolve, IkTarget};
+use super::redundancy::NullSpace;
 use super::report_replica::{report_arch, report_start};
 use super::simulate::{Contact, Dynamics, Integrator, Task};
 use super::timing::Timing;
@@ -208,6 +214,10 @@ struct SolverFile {
     damping: Option<f64>,
     cutoff: Option<f64>,
     tracking_tolerance: Option<f64>,
+    null_space: Option<bool>,
+    null_space_gain: Option<f64>,
+    null_space_limit_weight: Option<f64>,
+    null_space_posture_weight: Option<f64>,
 }
 
 /// A loaded scenario: the task and a name for it.
@@ -291,6 +301,7 @@ impl Scenario {
                 },
                 integrator: Integrator::Euler,
                 solve: DampedSolve::default(),
+                null_space: Some(NullSpace::default()),
                 dynamics: Dynamics::QuasiStatic,
                 tracking_tolerance: 1e-3,
             },
@@ -521,19 +532,7 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
                 g.clone()
             }
             (None, Some(g)) => degrees_to_joints(&model, "start.guess_deg", g)?,
-            (None, None) => model
-                .joints()
-                .iter()
-                .map(|j| {
-                    j.limits.map_or(0.0, |[lo, hi]| {
-                        if lo <= 0.0 && hi >= 0.0 {
-                            0.0
-                        } else {
-                            (lo + hi) / 2.0
-                        }
-                    })
-                })
-                .collect(),
+            (None, None) => model.home(),
             _ => return Err(invalid("start", "give guess or guess_deg, not both")),
         };
         let target = IkTarget {
@@ -654,6 +653,54 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
     }
     let tracking_tolerance =
         finite_positive("solver.tracking_tolerance", s.tracking_tolerance.unwrap_or(1e-3))?;
+    let null_space_defaults = NullSpace::default();
+    let null_space_settings = NullSpace {
+        gain: finite_non_negative(
+            "solver.null_space_gain",
+            s.null_space_gain.unwrap_or(null_space_defaults.gain),
+        )?,
+        limit_weight: finite_non_negative(
+            "solver.null_space_limit_weight",
+            s.null_space_limit_weight
+                .unwrap_or(null_space_defaults.limit_weight),
+        )?,
+        posture_weight: finite_non_negative(
+            "solver.null_space_posture_weight",
+            s.null_space_posture_weight
+                .unwrap_or(null_space_defaults.posture_weight),
+        )?,
+    };
+    let null_space = s.null_space.unwrap_or(true).then_some(null_space_settings);
+    if let Some(settings) = null_space.filter(|_| model.dof() > 6) {
+        // The descent of H is a discrete gradient step: it overshoots once gain * dt times
+        // H's largest curvature reaches 1.
+        let curvature = settings.stiffness(&model);
+        let smallest_dt = schedule
+            .segments
+            .iter()
+            .map(|seg| seg.dt())
+            .fold(f64::INFINITY, f64::min);
+        if settings.gain * curvature * smallest_dt >= 1.0 {
+            return Err(invalid(
+                "solver.null_space_gain",
+                format!(
+                    "gain x largest curvature x step = {:.3} must stay below 1 for the null-space descent \
+                     to converge without overshoot (step {smallest_dt} s): lower the gain or sample faster",
+                    settings.gain * curvature * smallest_dt
+                ),
+            ));
+        }
+    }
+    if s.null_space == Some(false)
+        && (s.null_space_gain.is_some()
+            || s.null_space_limit_weight.is_some()
+            || s.null_space_posture_weight.is_some())
+    {
+        return Err(invalid(
+            "solver.null_space",
+            "is false, so null_space_gain and the null_space weights would have no effect: remove them",
+        ));
+    }
     Ok(Scenario {
         name: file.name.unwrap_or_else(|| default_name.to_string()),
         task: Task {
@@ -665,6 +712,7 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
             contact,
             integrator,
             solve,
+            null_space,
             dynamics,
             tracking_tolerance,
         },
@@ -709,6 +757,33 @@ mod tests {
         let err = parse("[start]\njoints = [0.0, 1.0]\n").unwrap_err().to_string();
         assert!(
             err.contains("start.joints") && err.contains("expected 6"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn null_space_keys_are_read_and_checked() {
+        let s = parse("").unwrap();
+        assert_eq!(s.task.null_space, Some(NullSpace::default()));
+        let s = parse("[solver]\nnull_space_gain = 2.0\nnull_space_posture_weight = 0.5\n").unwrap();
+        let settings = s.task.null_space.unwrap();
+        assert_eq!(
+            (settings.gain, settings.limit_weight, settings.posture_weight),
+            (2.0, 1.0, 0.5)
+        );
+        assert_eq!(
+            parse("[solver]\nnull_space = false\n").unwrap().task.null_space,
+            None
+        );
+        let err = parse("[solver]\nnull_space_gain = -1.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("solver.null_space_gain"), "{err}");
+        let err = parse("[solver]\nnull_space = false\nnull_space_gain = 1.0\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("solver.null_space") && err.contains("no effect"),
             "{err}"
         );
     }
