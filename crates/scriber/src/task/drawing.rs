@@ -1,11 +1,24 @@
-//! Drawings: shapes placed on a wall, compiled into a continuous path of line and arc
-//! segments in wall coordinates `(right, up)`, metres.
+//! Drawings: shapes placed on a wall, compiled into a path of line and arc segments in wall
+//! coordinates `(right, up)`, metres, made of strokes joined by pen-up moves.
+//!
+//! A **stroke** is a connected run of segments traced with the pen on the wall. Consecutive
+//! shapes whose ends meet (within [`CONNECT_TOLERANCE`]) form one stroke; where they do not
+//! meet, and between the strokes of a shape that has several, the pen lifts along the wall
+//! normal by a clearance, travels at that height in a straight line, and comes back down:
+//! three [`Segment::PenUp`] segments, which leave the wall plane. [`super::order`] chooses the
+//! order and direction of the strokes.
 
+use super::order::{self, Order, PenStart};
 use crate::error::{Error, Result};
+use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI};
+use std::path::PathBuf;
 
 /// A point or vector in wall coordinates `(right, up)`, m.
 pub type Point2 = [f64; 2];
+
+/// A point in wall coordinates with a height above the wall: `(right, up, height)`, m.
+pub type Point3 = [f64; 3];
 
 /// One piece of a path, traced at constant curvature.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,6 +42,14 @@ pub enum Segment {
         /// Signed swept angle, rad.
         sweep: f64,
     },
+    /// A pen-up move: a straight line off the wall, from `start` to `end`, each
+    /// `(right, up, height above the wall)`. The pen does not touch the wall along it.
+    PenUp {
+        /// Start, m.
+        start: Point3,
+        /// End, m.
+        end: Point3,
+    },
 }
 
 /// Position, velocity direction and curvature of a segment at arc length `s`.
@@ -40,6 +61,11 @@ pub struct PathPoint {
     pub tangent: Point2,
     /// Curvature vector (towards the centre of curvature, magnitude 1/radius), 1/m.
     pub curvature: Point2,
+    /// Height above the wall, m (0 with the pen down).
+    pub height: f64,
+    /// Rate of change of the height with arc length (the tangent's component along the
+    /// wall normal).
+    pub height_tangent: f64,
 }
 
 impl Segment {
@@ -48,6 +74,69 @@ impl Segment {
         match *self {
             Segment::Line { start, end } => (end[0] - start[0]).hypot(end[1] - start[1]),
             Segment::Arc { radius, sweep, .. } => radius * sweep.abs(),
+            Segment::PenUp { start, end } => (end[0] - start[0])
+                .hypot(end[1] - start[1])
+                .hypot(end[2] - start[2]),
+        }
+    }
+
+    /// Whether the pen touches the wall along this segment.
+    pub fn pen_down(&self) -> bool {
+        !matches!(self, Segment::PenUp { .. })
+    }
+
+    /// The same segment traced backwards.
+    pub fn reversed(&self) -> Segment {
+        match *self {
+            Segment::Line { start, end } => Segment::Line {
+                start: end,
+                end: start,
+            },
+            Segment::Arc {
+                center,
+                radius,
+                start_angle,
+                sweep,
+            } => Segment::Arc {
+                center,
+                radius,
+                start_angle: start_angle + sweep,
+                sweep: -sweep,
+            },
+            Segment::PenUp { start, end } => Segment::PenUp {
+                start: end,
+                end: start,
+            },
+        }
+    }
+
+    /// The segment moved by `origin` and scaled by `scale` (in the wall plane; a pen-up
+    /// move's height is kept).
+    pub fn placed(&self, origin: Point2, scale: f64) -> Segment {
+        let place = |p: Point2| [origin[0] + scale * p[0], origin[1] + scale * p[1]];
+        match *self {
+            Segment::Line { start, end } => Segment::Line {
+                start: place(start),
+                end: place(end),
+            },
+            Segment::Arc {
+                center,
+                radius,
+                start_angle,
+                sweep,
+            } => Segment::Arc {
+                center: place(center),
+                radius: radius * scale,
+                start_angle,
+                sweep,
+            },
+            Segment::PenUp { start, end } => {
+                let (a, b) = (place([start[0], start[1]]), place([end[0], end[1]]));
+                Segment::PenUp {
+                    start: [a[0], a[1], start[2]],
+                    end: [b[0], b[1], end[2]],
+                }
+            }
         }
     }
 
@@ -84,6 +173,25 @@ impl Segment {
                     ],
                     tangent,
                     curvature: [0.0, 0.0],
+                    height: 0.0,
+                    height_tangent: 0.0,
+                }
+            }
+            Segment::PenUp { start, end } => {
+                let length = self.length();
+                let u = if length > 0.0 {
+                    (s / length).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                let d = [end[0] - start[0], end[1] - start[1], end[2] - start[2]];
+                let t = |i: usize| if length > 0.0 { d[i] / length } else { 0.0 };
+                PathPoint {
+                    position: [start[0] + u * d[0], start[1] + u * d[1]],
+                    tangent: [t(0), t(1)],
+                    curvature: [0.0, 0.0],
+                    height: start[2] + u * d[2],
+                    height_tangent: t(2),
                 }
             }
             Segment::Arc {
@@ -100,15 +208,32 @@ impl Segment {
                     position: [center[0] + radius * cos, center[1] + radius * sin],
                     tangent: [-direction * sin, direction * cos],
                     curvature: [-cos / radius, -sin / radius],
+                    height: 0.0,
+                    height_tangent: 0.0,
                 }
             }
         }
     }
 }
 
+fn zero2() -> Point2 {
+    [0.0, 0.0]
+}
+fn ninety() -> f64 {
+    90.0
+}
+fn chord_tolerance() -> f64 {
+    1e-4
+}
+
 /// One shape of a drawing, in drawing coordinates (m, before placement and scale).
 /// Angles are in degrees here, at the edge, and named so.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// This is also the scenario file's `[[drawing.shapes]]` table: `shape = "circle"` etc.
+/// picks the variant, the other keys are its fields, and the defaults below apply to keys
+/// left out (unknown keys are an error).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "shape", rename_all = "lowercase", deny_unknown_fields)]
 pub enum Shape {
     /// A straight line.
     Line {
@@ -121,34 +246,41 @@ pub enum Shape {
     Polyline {
         /// Vertices, m.
         points: Vec<Point2>,
-        /// Whether to return to the first point.
+        /// Whether to return to the first point (default false).
+        #[serde(default)]
         closed: bool,
     },
     /// A circular arc from `start_deg` sweeping `sweep_deg` (positive counter-clockwise).
     Arc {
-        /// Centre, m.
+        /// Centre, m (default the origin).
+        #[serde(default = "zero2")]
         center: Point2,
         /// Radius, m.
         radius: f64,
-        /// Start angle, degrees from `right` towards `up`.
+        /// Start angle, degrees from `right` towards `up` (default 0).
+        #[serde(default)]
         start_deg: f64,
         /// Signed sweep, degrees.
         sweep_deg: f64,
     },
     /// A full circle starting at `start_deg`.
     Circle {
-        /// Centre, m.
+        /// Centre, m (default the origin).
+        #[serde(default = "zero2")]
         center: Point2,
         /// Radius, m.
         radius: f64,
-        /// Angle of the start point, degrees.
+        /// Angle of the start point, degrees (default 90: the top).
+        #[serde(default = "ninety")]
         start_deg: f64,
-        /// Trace clockwise instead of counter-clockwise.
+        /// Trace clockwise instead of counter-clockwise (default false).
+        #[serde(default)]
         clockwise: bool,
     },
     /// An axis-aligned rectangle from its lower-left `corner`, counter-clockwise.
     Rectangle {
-        /// Lower-left corner, m.
+        /// Lower-left corner, m (default the origin).
+        #[serde(default = "zero2")]
         corner: Point2,
         /// Width along `right`, m.
         width: f64,
@@ -158,26 +290,77 @@ pub enum Shape {
     /// A regular polygon inscribed in a circle, from the vertex at `start_deg`,
     /// counter-clockwise.
     Polygon {
-        /// Centre, m.
+        /// Centre, m (default the origin).
+        #[serde(default = "zero2")]
         center: Point2,
         /// Circumradius, m.
         radius: f64,
         /// Number of sides (>= 3).
         sides: usize,
-        /// Angle of the first vertex, degrees.
+        /// Angle of the first vertex, degrees (default 90: the top).
+        #[serde(default = "ninety")]
         start_deg: f64,
     },
     /// The report's arch: a semicircle of `radius` about `center` on a rectangle `2 radius`
     /// wide and `height` tall below it, traced from the top: quarter arc to the left end,
     /// down, right, up, quarter arc back to the top (five segments).
     Arch {
-        /// Centre of the semicircle, m.
+        /// Centre of the semicircle, m (default the origin).
+        #[serde(default = "zero2")]
         center: Point2,
         /// Radius, m.
         radius: f64,
-        /// Height of the rectangle, m.
-        height: f64,
+        /// Height of the rectangle, m (default: the radius).
+        height: Option<f64>,
     },
+    /// The drawn geometry of an SVG file, scaled uniformly to `width` or `height`, the
+    /// centre of its bounding box at `center`; every subpath is a stroke, fills are ignored.
+    Svg {
+        /// The SVG file (a scenario resolves it relative to the scenario's folder).
+        file: PathBuf,
+        /// Width of the drawing, m (give this or `height`).
+        width: Option<f64>,
+        /// Height of the drawing, m (give this or `width`).
+        height: Option<f64>,
+        /// Where the centre of the bounding box goes, m (default the origin).
+        #[serde(default = "zero2")]
+        center: Point2,
+        /// Chord tolerance for flattening curves, m (default 0.1 mm).
+        #[serde(default = "chord_tolerance")]
+        tolerance: f64,
+    },
+    /// Text in a single-stroke font; lines separated by `\n`.
+    Text {
+        /// The text.
+        text: String,
+        /// Cap height, m.
+        height: f64,
+        /// Where the centre of the text's bounding box goes, m (default the origin).
+        #[serde(default = "zero2")]
+        center: Point2,
+        /// Chord tolerance for flattening curved glyphs, m (default 0.1 mm).
+        #[serde(default = "chord_tolerance")]
+        tolerance: f64,
+    },
+}
+
+/// Strokes of polylines (the form SVG and text readers give) as line segments; points
+/// closer than the connect tolerance are merged.
+pub fn polyline_strokes(polylines: &[Vec<Point2>]) -> Vec<Vec<Segment>> {
+    polylines
+        .iter()
+        .map(|points| {
+            points
+                .windows(2)
+                .map(|w| Segment::Line {
+                    start: w[0],
+                    end: w[1],
+                })
+                .filter(|s| s.length() > CONNECT_TOLERANCE)
+                .collect::<Vec<_>>()
+        })
+        .filter(|stroke| !stroke.is_empty())
+        .collect()
 }
 
 fn positive(field: String, value: f64, what: &str) -> Result<()> {
@@ -192,7 +375,23 @@ fn positive(field: String, value: f64, what: &str) -> Result<()> {
 }
 
 impl Shape {
-    /// The shape's segments, in drawing coordinates. `field` names the shape in errors
+    /// The shape's strokes, in drawing coordinates: one for every kind but `svg` and
+    /// `text`, which give one a subpath or pen stroke. `field` names the shape in errors.
+    ///
+    /// # Errors
+    /// As [`Shape::segments`]; for `svg` and `text`, what their readers report.
+    pub fn strokes(&self, field: &str) -> Result<Vec<Vec<Segment>>> {
+        match self {
+            Shape::Svg { .. } | Shape::Text { .. } => Err(Error::InvalidScenario {
+                field: field.to_string(),
+                problem: "svg and text shapes are not available in this build of scriber".into(),
+            }),
+            _ => Ok(vec![self.segments(field)?]),
+        }
+    }
+
+    /// The shape's segments, in drawing coordinates, as one sequence (several strokes of an
+    /// `svg` or `text` shape are concatenated). `field` names the shape in errors
     /// (e.g. `drawing[2]`).
     ///
     /// # Errors
@@ -286,9 +485,10 @@ impl Shape {
                 height,
             } => {
                 positive(f("radius"), *radius, "the radius")?;
-                positive(f("height"), *height, "the height")?;
+                let height = height.unwrap_or(*radius);
+                positive(f("height"), height, "the height")?;
                 let [cx, cy] = *center;
-                let (r, h) = (*radius, *height);
+                let (r, h) = (*radius, height);
                 vec![
                     Segment::Arc {
                         center: *center,
@@ -307,6 +507,7 @@ impl Shape {
                     },
                 ]
             }
+            Shape::Svg { .. } | Shape::Text { .. } => self.strokes(field)?.concat(),
         };
         for (k, segment) in segments.iter().enumerate() {
             let numbers: Vec<f64> = match *segment {
@@ -317,6 +518,7 @@ impl Shape {
                     start_angle,
                     sweep,
                 } => vec![center[0], center[1], radius, start_angle, sweep],
+                Segment::PenUp { start, end } => start.iter().chain(&end).copied().collect(),
             };
             if numbers.iter().any(|x| !x.is_finite()) {
                 return Err(Error::InvalidScenario {
@@ -329,25 +531,86 @@ impl Shape {
     }
 }
 
-/// A drawing: the segments of its shapes in order, placed (`origin` + `scale` * point) in
-/// wall coordinates, m. Consecutive shapes must connect.
+/// A drawing: its strokes and the pen-up moves between them, in tracing order, placed
+/// (`origin` + `scale` * point) in wall coordinates, m.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Path {
-    /// The segments, in tracing order.
+    /// The segments, in tracing order (pen-up moves are [`Segment::PenUp`]).
     pub segments: Vec<Segment>,
+    /// The in-plane pen-up travel the strokes would need in the file's order and
+    /// directions, m (equal to [`Path::pen_up_travel`] when the order is the file's).
+    pub file_order_travel: f64,
 }
 
-/// How close (m) the end of one shape must be to the start of the next.
+/// How close (m) the end of one shape must be to the start of the next for both to be one
+/// stroke.
 pub const CONNECT_TOLERANCE: f64 = 1e-6;
 
+/// Default pen-up clearance above the wall, m.
+pub const DEFAULT_CLEARANCE: f64 = 0.01;
+
+/// How strokes are joined: clearance, order and where the pen starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PenUpMoves {
+    /// Height of pen-up travel above the wall, m.
+    pub clearance: f64,
+    /// Stroke order.
+    pub order: Order,
+    /// Where the pen is when the drawing starts.
+    pub start: PenStart,
+}
+
+impl Default for PenUpMoves {
+    /// 1 cm clearance, the shortest order, starting on the file's first stroke.
+    fn default() -> Self {
+        PenUpMoves {
+            clearance: DEFAULT_CLEARANCE,
+            order: Order::Shortest,
+            start: PenStart::FirstStroke,
+        }
+    }
+}
+
+fn distance(a: Point2, b: Point2) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Lift at `from`, travel at `clearance`, lower at `to`.
+fn pen_up_move(from: Point2, to: Point2, clearance: f64) -> [Segment; 3] {
+    let up = |p: Point2, h: f64| [p[0], p[1], h];
+    [
+        Segment::PenUp {
+            start: up(from, 0.0),
+            end: up(from, clearance),
+        },
+        Segment::PenUp {
+            start: up(from, clearance),
+            end: up(to, clearance),
+        },
+        Segment::PenUp {
+            start: up(to, clearance),
+            end: up(to, 0.0),
+        },
+    ]
+}
+
 impl Path {
-    /// Compiles shapes into a path placed at `origin` with `scale`. Zero-length segments
-    /// are dropped.
+    /// Compiles shapes into a path placed at `origin` with `scale`, with the default pen-up
+    /// moves ([`PenUpMoves::default`]). Zero-length segments are dropped.
     ///
     /// # Errors
-    /// [`Error::InvalidScenario`] naming `drawing[i]` for a bad shape, a shape that does not
-    /// start where the previous one ended, or a drawing with no length.
+    /// As [`Path::plan`].
     pub fn from_shapes(shapes: &[Shape], origin: Point2, scale: f64) -> Result<Path> {
+        Path::plan(shapes, origin, scale, &PenUpMoves::default())
+    }
+
+    /// The placed strokes of `shapes` in file order: consecutive shapes that meet (within
+    /// [`CONNECT_TOLERANCE`]) continue a stroke, the others start a new one.
+    ///
+    /// # Errors
+    /// [`Error::InvalidScenario`] naming `drawing[i]` for a bad shape, or `drawing` for a
+    /// drawing with no shape or no length.
+    pub fn strokes_from_shapes(shapes: &[Shape], origin: Point2, scale: f64) -> Result<Vec<Vec<Segment>>> {
         positive("drawing.scale".into(), scale, "the scale")?;
         if shapes.is_empty() {
             return Err(Error::InvalidScenario {
@@ -355,83 +618,218 @@ impl Path {
                 problem: "expected at least one shape".into(),
             });
         }
-        let place = |p: Point2| [origin[0] + scale * p[0], origin[1] + scale * p[1]];
-        let mut segments: Vec<Segment> = Vec::new();
+        let mut strokes: Vec<Vec<Segment>> = Vec::new();
         for (i, shape) in shapes.iter().enumerate() {
             let field = format!("drawing[{i}]");
-            let placed: Vec<Segment> = shape
-                .segments(&field)?
-                .into_iter()
-                .map(|segment| match segment {
-                    Segment::Line { start, end } => Segment::Line {
-                        start: place(start),
-                        end: place(end),
-                    },
-                    Segment::Arc {
-                        center,
-                        radius,
-                        start_angle,
-                        sweep,
-                    } => Segment::Arc {
-                        center: place(center),
-                        radius: radius * scale,
-                        start_angle,
-                        sweep,
-                    },
-                })
-                .filter(|s| s.length() > 0.0)
-                .collect();
-            if let (Some(previous), Some(next)) = (segments.last(), placed.first()) {
-                let (a, b) = (previous.end(), next.start());
-                let gap = (a[0] - b[0]).hypot(a[1] - b[1]);
-                if gap > CONNECT_TOLERANCE {
-                    return Err(Error::InvalidScenario {
-                        field,
-                        problem: format!(
-                            "starts at ({:.6}, {:.6}) m but the previous shape ends at ({:.6}, {:.6}) m: \
-                             the pen stays on the wall, so each shape must start where the last one ended",
-                            b[0], b[1], a[0], a[1]
-                        ),
-                    });
+            for stroke in shape.strokes(&field)? {
+                let placed: Vec<Segment> = stroke
+                    .iter()
+                    .map(|segment| segment.placed(origin, scale))
+                    .filter(|s| s.length() > 0.0)
+                    .collect();
+                let Some(first) = placed.first() else { continue };
+                let continues = strokes
+                    .last()
+                    .and_then(|last| last.last())
+                    .is_some_and(|previous| distance(previous.end(), first.start()) <= CONNECT_TOLERANCE);
+                if continues {
+                    strokes.last_mut().expect("a stroke").extend(placed);
+                } else {
+                    strokes.push(placed);
                 }
             }
-            segments.extend(placed);
         }
-        if segments.is_empty() {
+        if strokes.is_empty() {
             return Err(Error::InvalidScenario {
                 field: "drawing".into(),
                 problem: "the drawing has no length".into(),
             });
         }
-        Ok(Path { segments })
+        Ok(strokes)
     }
 
-    /// Total length, m.
+    /// Compiles shapes into strokes ([`Path::strokes_from_shapes`]) joined by pen-up moves
+    /// in the order `moves` asks for.
+    ///
+    /// # Errors
+    /// As [`Path::strokes_from_shapes`]; `drawing.clearance` if the clearance is not a
+    /// finite number > 0.
+    pub fn plan(shapes: &[Shape], origin: Point2, scale: f64, moves: &PenUpMoves) -> Result<Path> {
+        let strokes = Path::strokes_from_shapes(shapes, origin, scale)?;
+        Path::from_strokes(strokes, moves)
+    }
+
+    /// Joins placed strokes by pen-up moves, in the order `moves` asks for (see
+    /// [`super::order`]). With [`PenStart::At`] a point other than the first stroke's start,
+    /// the path begins with a pen-up move from there.
+    ///
+    /// # Errors
+    /// `drawing.clearance` if the clearance is not a finite number > 0; `drawing` if there is
+    /// no stroke.
+    pub fn from_strokes(strokes: Vec<Vec<Segment>>, moves: &PenUpMoves) -> Result<Path> {
+        positive("drawing.clearance".into(), moves.clearance, "the clearance")?;
+        if strokes.iter().all(Vec::is_empty) {
+            return Err(Error::InvalidScenario {
+                field: "drawing".into(),
+                problem: "the drawing has no length".into(),
+            });
+        }
+        let strokes: Vec<Vec<Segment>> = strokes.into_iter().filter(|s| !s.is_empty()).collect();
+        let ends: Vec<[Point2; 2]> = strokes
+            .iter()
+            .map(|s| [s[0].start(), s[s.len() - 1].end()])
+            .collect();
+        let file_order: Vec<(usize, bool)> = (0..strokes.len()).map(|k| (k, false)).collect();
+        let file_order_travel = order::pen_up_travel(&ends, &file_order, moves.start);
+        let tour = match moves.order {
+            Order::File => file_order,
+            Order::Shortest => order::shortest(&ends, moves.start),
+        };
+        let mut segments = Vec::new();
+        let mut pen: Option<Point2> = match moves.start {
+            PenStart::FirstStroke => None,
+            PenStart::At(p) => Some(p),
+        };
+        for &(k, reversed) in &tour {
+            let stroke: Vec<Segment> = if reversed {
+                strokes[k].iter().rev().map(Segment::reversed).collect()
+            } else {
+                strokes[k].clone()
+            };
+            let start = stroke[0].start();
+            if let Some(at) = pen {
+                if distance(at, start) > CONNECT_TOLERANCE {
+                    segments.extend(pen_up_move(at, start, moves.clearance));
+                }
+            }
+            pen = Some(stroke[stroke.len() - 1].end());
+            segments.extend(stroke);
+        }
+        Ok(Path {
+            segments,
+            file_order_travel,
+        })
+    }
+
+    /// Total length, m (pen-up moves included).
     pub fn length(&self) -> f64 {
         self.segments.iter().map(Segment::length).sum()
+    }
+
+    /// Length drawn with the pen down, m.
+    pub fn drawn_length(&self) -> f64 {
+        self.segments
+            .iter()
+            .filter(|s| s.pen_down())
+            .map(Segment::length)
+            .sum()
+    }
+
+    /// In-plane pen-up travel, m: the distances from the end of each stroke to the start of
+    /// the next (and from the pen's start position to the first), lifts not counted.
+    pub fn pen_up_travel(&self) -> f64 {
+        self.segments
+            .iter()
+            .filter(|s| !s.pen_down())
+            .map(|s| distance(s.start(), s.end()))
+            .sum()
     }
 
     /// Whether the path ends where it starts.
     pub fn is_closed(&self) -> bool {
         let a = self.segments[0].start();
         let b = self.segments[self.segments.len() - 1].end();
-        (a[0] - b[0]).hypot(a[1] - b[1]) <= CONNECT_TOLERANCE
+        distance(a, b) <= CONNECT_TOLERANCE
     }
 
-    /// `count` points along the ideal path (for plots), wall coordinates, m.
-    pub fn polyline(&self, points_per_segment: usize) -> Vec<Point2> {
-        let mut out = vec![self.segments[0].start()];
-        for segment in &self.segments {
-            let n = match segment {
-                Segment::Line { .. } => 1,
-                Segment::Arc { .. } => points_per_segment.max(2),
-            };
-            for k in 1..=n {
-                out.push(segment.at(segment.length() * k as f64 / n as f64).position);
+    /// The 1-based stroke of every segment; a pen-up move counts to the stroke it leads to.
+    pub fn stroke_numbers(&self) -> Vec<usize> {
+        let mut stroke = 1;
+        let mut drawn = false;
+        self.segments
+            .iter()
+            .map(|s| {
+                if s.pen_down() {
+                    drawn = true;
+                } else if drawn {
+                    stroke += 1;
+                    drawn = false;
+                }
+                stroke
+            })
+            .collect()
+    }
+
+    /// The strokes as `(first, last)` segment indices, inclusive, in tracing order.
+    pub fn stroke_ranges(&self) -> Vec<(usize, usize)> {
+        let mut out: Vec<(usize, usize)> = Vec::new();
+        let mut open = false;
+        for (k, s) in self.segments.iter().enumerate() {
+            match (s.pen_down(), open) {
+                (true, true) => out.last_mut().expect("an open stroke").1 = k,
+                (true, false) => {
+                    out.push((k, k));
+                    open = true;
+                }
+                (false, _) => open = false,
             }
         }
         out
     }
+
+    /// Number of strokes.
+    pub fn stroke_count(&self) -> usize {
+        self.stroke_ranges().len()
+    }
+
+    /// Whether each stroke ends where it starts, in tracing order.
+    pub fn closed_strokes(&self) -> Vec<bool> {
+        self.stroke_ranges()
+            .iter()
+            .map(|&(a, b)| distance(self.segments[a].start(), self.segments[b].end()) <= CONNECT_TOLERANCE)
+            .collect()
+    }
+
+    /// `count` points along the ideal path (for plots), wall coordinates, m; pen-up moves
+    /// as their projection on the wall.
+    pub fn polyline(&self, points_per_segment: usize) -> Vec<Point2> {
+        let mut out = vec![self.segments[0].start()];
+        for segment in &self.segments {
+            out.extend(segment_points(segment, points_per_segment));
+        }
+        out
+    }
+
+    /// Points along every stroke (pen down), one polyline a stroke, in tracing order.
+    pub fn stroke_polylines(&self, points_per_segment: usize) -> Vec<Vec<Point2>> {
+        self.stroke_ranges()
+            .iter()
+            .map(|&(a, b)| {
+                let mut out = vec![self.segments[a].start()];
+                for segment in &self.segments[a..=b] {
+                    out.extend(segment_points(segment, points_per_segment));
+                }
+                out
+            })
+            .collect()
+    }
+
+    /// The in-plane travel of every pen-up move, `[from, to]`, in tracing order.
+    pub fn travel_moves(&self) -> Vec<[Point2; 2]> {
+        self.segments
+            .iter()
+            .filter(|s| !s.pen_down() && distance(s.start(), s.end()) > 0.0)
+            .map(|s| [s.start(), s.end()])
+            .collect()
+    }
+}
+
+fn segment_points(segment: &Segment, points_per_segment: usize) -> impl Iterator<Item = Point2> + '_ {
+    let n = match segment {
+        Segment::Line { .. } | Segment::PenUp { .. } => 1,
+        Segment::Arc { .. } => points_per_segment.max(2),
+    };
+    (1..=n).map(move |k| segment.at(segment.length() * k as f64 / n as f64).position)
 }
 
 #[cfg(test)]
@@ -447,7 +845,7 @@ mod tests {
         let arch = Shape::Arch {
             center: [0.0, -0.05],
             radius: 0.05,
-            height: 0.05,
+            height: Some(0.05),
         };
         let path = Path::from_shapes(&[arch], [0.0, 0.0], 1.0).unwrap();
         let ends: Vec<Point2> = path.segments.iter().map(Segment::end).collect();
@@ -481,8 +879,10 @@ mod tests {
         assert!(((b[1] - a[1]) / (2.0 * h) - t[1]).abs() < 1e-8);
     }
 
+    /// Two lines 0.1 m apart: two strokes joined by lift, travel and lower at the
+    /// clearance; the pen-up travel is the 0.1 m gap (lifts not counted).
     #[test]
-    fn disconnected_shapes_are_an_error_naming_the_shape() {
+    fn disconnected_shapes_become_strokes_joined_by_a_pen_up_move() {
         let a = Shape::Line {
             from: [0.0, 0.0],
             to: [0.1, 0.0],
@@ -491,10 +891,81 @@ mod tests {
             from: [0.2, 0.0],
             to: [0.3, 0.0],
         };
-        let err = Path::from_shapes(&[a, b], [0.0, 0.0], 1.0)
-            .unwrap_err()
-            .to_string();
-        assert!(err.contains("drawing[1]"), "{err}");
+        let moves = PenUpMoves {
+            clearance: 0.02,
+            order: Order::File,
+            start: PenStart::FirstStroke,
+        };
+        let path = Path::plan(&[a, b], [0.0, 0.0], 1.0, &moves).unwrap();
+        assert_eq!(path.segments.len(), 5);
+        assert_eq!(path.stroke_count(), 2);
+        assert_eq!(path.stroke_numbers(), vec![1, 2, 2, 2, 2]);
+        let pen: Vec<bool> = path.segments.iter().map(Segment::pen_down).collect();
+        assert_eq!(pen, vec![true, false, false, false, true]);
+        assert_eq!(
+            path.segments[2],
+            Segment::PenUp {
+                start: [0.1, 0.0, 0.02],
+                end: [0.2, 0.0, 0.02]
+            }
+        );
+        let mid = path.segments[2].at(0.05);
+        assert!((mid.height - 0.02).abs() < 1e-15 && close(mid.position, [0.15, 0.0]));
+        let lift = path.segments[1].at(0.01);
+        assert!((lift.height - 0.01).abs() < 1e-15 && (lift.height_tangent - 1.0).abs() < 1e-15);
+        assert!((path.pen_up_travel() - 0.1).abs() < 1e-15);
+        assert!((path.file_order_travel - 0.1).abs() < 1e-15);
+        assert!((path.drawn_length() - 0.2).abs() < 1e-15);
+        assert!((path.length() - 0.34).abs() < 1e-15);
+        // Connected shapes stay one stroke, as before.
+        let c = Shape::Line {
+            from: [0.1, 0.0],
+            to: [0.1, 0.1],
+        };
+        let path = Path::from_shapes(&[a_line(), c], [0.0, 0.0], 1.0).unwrap();
+        assert_eq!(path.stroke_count(), 1);
+        assert!(path.segments.iter().all(Segment::pen_down));
+    }
+
+    fn a_line() -> Shape {
+        Shape::Line {
+            from: [0.0, 0.0],
+            to: [0.1, 0.0],
+        }
+    }
+
+    /// The shortest order reverses the second line (its end is nearer).
+    #[test]
+    fn shortest_order_reverses_strokes() {
+        let b = Shape::Line {
+            from: [0.5, 0.0],
+            to: [0.15, 0.0],
+        };
+        let file = PenUpMoves {
+            order: Order::File,
+            ..PenUpMoves::default()
+        };
+        let path = Path::plan(&[a_line(), b.clone()], [0.0, 0.0], 1.0, &file).unwrap();
+        assert!((path.pen_up_travel() - 0.4).abs() < 1e-15);
+        let path = Path::from_shapes(&[a_line(), b], [0.0, 0.0], 1.0).unwrap();
+        assert!((path.pen_up_travel() - 0.05).abs() < 1e-15);
+        assert!((path.file_order_travel - 0.4).abs() < 1e-15);
+        assert!(close(path.segments.last().unwrap().end(), [0.5, 0.0]));
+    }
+
+    #[test]
+    fn reversed_arc_retraces_the_same_points() {
+        let arc = Segment::Arc {
+            center: [0.1, 0.2],
+            radius: 0.3,
+            start_angle: 0.4,
+            sweep: -2.0,
+        };
+        let back = arc.reversed();
+        for k in 0..=10 {
+            let s = arc.length() * k as f64 / 10.0;
+            assert!(close(arc.at(s).position, back.at(arc.length() - s).position));
+        }
     }
 
     #[test]

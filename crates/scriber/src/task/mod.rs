@@ -3,6 +3,8 @@
 //! - [`Wall`], a plane with in-plane axes; drawings live in wall coordinates `(right, up)`, m.
 //! - [`drawing`], shapes (line, polyline, arc, circle, rectangle, polygon, the report's arch)
 //!   compiled into a path of [`drawing::Segment`]s.
+//! - [`order`], stroke order: greedy nearest neighbour, 2-opt and Or-opt to shorten
+//!   pen-up travel.
 //! - [`timing`], how fast each segment is traced (the report's constant speed per segment,
 //!   or a trapezoidal speed profile), and where the samples fall.
 //! - [`ik`], numeric inverse kinematics for the start pose.
@@ -15,6 +17,7 @@
 
 pub mod drawing;
 pub mod ik;
+pub mod order;
 pub mod report_replica;
 pub mod scenario;
 pub mod simulate;

@@ -56,7 +56,7 @@ pub fn report_arch() -> Shape {
     Shape::Arch {
         center: [0.0, -0.05],
         radius: 0.05,
-        height: 0.05,
+        height: Some(0.05),
     }
 }
 

@@ -18,18 +18,23 @@
 //! [drawing]
 //! origin = [0.0, 0.0]                # m, wall coordinates of the drawing's origin
 //! scale = 1.0
+//! clearance = 0.01                   # m, pen-up height between strokes
+//! order = "shortest"                 # or "file": keep the file's stroke order
 //! [[drawing.shapes]]
-//! shape = "arch"                     # line, polyline, arc, circle, rectangle, polygon, arch
-//! center = [0.0, -0.05]
+//! shape = "arch"                     # line, polyline, arc, circle, rectangle, polygon, arch,
+//! center = [0.0, -0.05]              # svg, text (see drawing::Shape for every key)
 //! radius = 0.05
 //! height = 0.05
 //!
 //! [timing]                           # per segment ...
-//! segment_duration = 40.0            # s, or durations = [...]
+//! segment_duration = 40.0            # s, or durations = [...] (drawn segments only)
 //! samples_per_segment = 1000         # or samples = [...]
+//! # travel_speed = 0.05              # m/s of pen-up moves (default: mean drawing speed)
+//! # travel_rate = 25.0               # Hz of pen-up moves (default: mean drawing rate)
 //! # speed = 0.01                     # ... or m/s with
 //! # acceleration = 0.05              # m/s^2 and
-//! # rate = 100.0                     # Hz
+//! # rate = 100.0                     # Hz; pen-up moves: travel_speed (default speed) and
+//! # travel_acceleration = 0.05       # m/s^2 (default acceleration)
 //!
 //! [contact]
 //! force = 5.0                        # N into the wall
@@ -44,12 +49,24 @@
 //! cutoff = 1e-7                      # relative rank cutoff
 //! tracking_tolerance = 0.001         # m
 //! ```
+//!
+//! ## Strokes and where the pen starts
+//!
+//! Consecutive shapes that meet form one stroke; elsewhere the pen lifts by `clearance`,
+//! travels and comes down (see [`super::drawing`]). With `order = "shortest"` the strokes
+//! are reordered and reversed to shorten that travel ([`super::order`]), with one rule for
+//! the start: with `start.on_wall = true`, or start joints and no `wall.point`, the pen
+//! starts on the file's first stroke, which stays first (the IK target, or where the drawing
+//! is placed); with start joints and a `wall.point`, the pen tip must be on the wall, and
+//! if it is not on the first stroke's start the drawing begins with a pen-up move from
+//! there, the first stroke then chosen freely.
 
-use super::drawing::{Path, Point2, Shape};
+use super::drawing::{Path, PenUpMoves, Point2, Segment, Shape, CONNECT_TOLERANCE, DEFAULT_CLEARANCE};
 use super::ik::{self, DampedSolve, IkTarget};
+use super::order::{Order, PenStart};
 use super::report_replica::{report_arch, report_start};
 use super::simulate::{Contact, Dynamics, Integrator, Task};
-use super::timing::Timing;
+use super::timing::{Schedule, Timing, TravelTiming};
 use super::Wall;
 use crate::algorithm;
 use crate::catalog;
@@ -102,65 +119,10 @@ struct WallFile {
 struct DrawingFile {
     origin: Option<Point2>,
     scale: Option<f64>,
-    shapes: Option<Vec<ShapeFile>>,
-}
-
-fn zero2() -> Point2 {
-    [0.0, 0.0]
-}
-fn ninety() -> f64 {
-    90.0
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(tag = "shape", rename_all = "lowercase", deny_unknown_fields)]
-enum ShapeFile {
-    Line {
-        from: Point2,
-        to: Point2,
-    },
-    Polyline {
-        points: Vec<Point2>,
-        #[serde(default)]
-        closed: bool,
-    },
-    Arc {
-        #[serde(default = "zero2")]
-        center: Point2,
-        radius: f64,
-        #[serde(default)]
-        start_deg: f64,
-        sweep_deg: f64,
-    },
-    Circle {
-        #[serde(default = "zero2")]
-        center: Point2,
-        radius: f64,
-        #[serde(default = "ninety")]
-        start_deg: f64,
-        #[serde(default)]
-        clockwise: bool,
-    },
-    Rectangle {
-        #[serde(default = "zero2")]
-        corner: Point2,
-        width: f64,
-        height: f64,
-    },
-    Polygon {
-        #[serde(default = "zero2")]
-        center: Point2,
-        radius: f64,
-        sides: usize,
-        #[serde(default = "ninety")]
-        start_deg: f64,
-    },
-    Arch {
-        #[serde(default = "zero2")]
-        center: Point2,
-        radius: f64,
-        height: Option<f64>,
-    },
+    clearance: Option<f64>,
+    order: Option<String>,
+    /// The library's own shape type: its serde attributes are the file format.
+    shapes: Option<Vec<Shape>>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -173,6 +135,9 @@ struct TimingFile {
     speed: Option<f64>,
     acceleration: Option<f64>,
     rate: Option<f64>,
+    travel_speed: Option<f64>,
+    travel_acceleration: Option<f64>,
+    travel_rate: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -344,89 +309,106 @@ fn load_robot(name: &str, base: &FsPath) -> Result<Model> {
     })
 }
 
-fn shape(file: ShapeFile) -> Shape {
-    match file {
-        ShapeFile::Line { from, to } => Shape::Line { from, to },
-        ShapeFile::Polyline { points, closed } => Shape::Polyline { points, closed },
-        ShapeFile::Arc {
-            center,
-            radius,
-            start_deg,
-            sweep_deg,
-        } => Shape::Arc {
-            center,
-            radius,
-            start_deg,
-            sweep_deg,
-        },
-        ShapeFile::Circle {
-            center,
-            radius,
-            start_deg,
-            clockwise,
-        } => Shape::Circle {
-            center,
-            radius,
-            start_deg,
-            clockwise,
-        },
-        ShapeFile::Rectangle {
-            corner,
-            width,
-            height,
-        } => Shape::Rectangle {
-            corner,
-            width,
-            height,
-        },
-        ShapeFile::Polygon {
-            center,
-            radius,
-            sides,
-            start_deg,
-        } => Shape::Polygon {
-            center,
-            radius,
-            sides,
-            start_deg,
-        },
-        ShapeFile::Arch {
-            center,
-            radius,
-            height,
-        } => Shape::Arch {
-            center,
-            radius,
-            height: height.unwrap_or(radius),
-        },
-    }
-}
-
+/// The scenario, section by section: robot, dynamics, the drawing's strokes, start pose and
+/// wall (which fix where the pen starts), the path with its pen-up moves, timing, contact,
+/// solver.
 fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenario> {
     let model = load_robot(file.robot.as_deref().unwrap_or("ur3-report"), base)?;
     let mut notes = Vec::new();
-    let dynamics = match file.dynamics.as_deref().unwrap_or("quasi-static") {
-        "quasi-static" => Dynamics::QuasiStatic,
-        "full" => Dynamics::Full,
+    let dynamics = dynamics(file.dynamics.as_deref())?;
+    let strokes = drawing_strokes(&file.drawing, base)?;
+    let first_point = strokes[0][0].start();
+    let (start, wall, pen_start) = start_and_wall(&model, &file.start, &file.wall, first_point, &mut notes)?;
+    let path = drawing_path(&file.drawing, strokes, pen_start)?;
+    let schedule = timing(&file.timing, &path)?;
+    let contact = contact(&file.contact)?;
+    let (solve, integrator, tracking_tolerance) = solver(&file.solver, &schedule)?;
+    Ok(Scenario {
+        name: file.name.unwrap_or_else(|| default_name.to_string()),
+        task: Task {
+            model,
+            start,
+            wall,
+            path,
+            schedule,
+            contact,
+            integrator,
+            solve,
+            dynamics,
+            tracking_tolerance,
+        },
+        notes,
+    })
+}
+
+fn dynamics(name: Option<&str>) -> Result<Dynamics> {
+    match name.unwrap_or("quasi-static") {
+        "quasi-static" => Ok(Dynamics::QuasiStatic),
+        "full" => Ok(Dynamics::Full),
+        other => Err(invalid(
+            "dynamics",
+            format!("expected \"quasi-static\" or \"full\", got \"{other}\""),
+        )),
+    }
+}
+
+/// The placed strokes in file order; `svg` files are resolved relative to `base`.
+fn drawing_strokes(drawing: &DrawingFile, base: &FsPath) -> Result<Vec<Vec<Segment>>> {
+    let shapes: Vec<Shape> = match &drawing.shapes {
+        Some(list) => list
+            .iter()
+            .cloned()
+            .map(|shape| match shape {
+                Shape::Svg {
+                    file,
+                    width,
+                    height,
+                    center,
+                    tolerance,
+                } => Shape::Svg {
+                    file: base.join(file),
+                    width,
+                    height,
+                    center,
+                    tolerance,
+                },
+                other => other,
+            })
+            .collect(),
+        None => vec![report_arch()],
+    };
+    let origin = drawing.origin.unwrap_or([0.0, 0.0]);
+    let scale = drawing.scale.unwrap_or(1.0);
+    Path::strokes_from_shapes(&shapes, origin, scale)
+}
+
+/// The strokes joined by pen-up moves in the order `drawing.order` asks for.
+fn drawing_path(drawing: &DrawingFile, strokes: Vec<Vec<Segment>>, start: PenStart) -> Result<Path> {
+    let order = match drawing.order.as_deref().unwrap_or("shortest") {
+        "shortest" => Order::Shortest,
+        "file" => Order::File,
         other => {
             return Err(invalid(
-                "dynamics",
-                format!("expected \"quasi-static\" or \"full\", got \"{other}\""),
+                "drawing.order",
+                format!("expected \"shortest\" or \"file\", got \"{other}\""),
             ))
         }
     };
+    let clearance = finite_positive(
+        "drawing.clearance",
+        drawing.clearance.unwrap_or(DEFAULT_CLEARANCE),
+    )?;
+    Path::from_strokes(
+        strokes,
+        &PenUpMoves {
+            clearance,
+            order,
+            start,
+        },
+    )
+}
 
-    // Drawing.
-    let shapes: Vec<Shape> = match file.drawing.shapes {
-        Some(list) => list.into_iter().map(shape).collect(),
-        None => vec![report_arch()],
-    };
-    let origin = file.drawing.origin.unwrap_or([0.0, 0.0]);
-    let scale = file.drawing.scale.unwrap_or(1.0);
-    let path = Path::from_shapes(&shapes, origin, scale)?;
-
-    // Timing.
-    let t = &file.timing;
+fn timing(t: &TimingFile, path: &Path) -> Result<Schedule> {
     let per_segment = t.segment_duration.is_some()
         || t.durations.is_some()
         || t.samples_per_segment.is_some()
@@ -450,6 +432,18 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
     if t.samples_per_segment == Some(0) {
         return Err(invalid("timing.samples_per_segment", "must be at least 1"));
     }
+    if by_speed && t.travel_rate.is_some() {
+        return Err(invalid(
+            "timing.travel_rate",
+            "applies to per-segment timing only: with speed timing, pen-up moves are sampled at `rate`",
+        ));
+    }
+    if !by_speed && t.travel_acceleration.is_some() {
+        return Err(invalid(
+            "timing.travel_acceleration",
+            "applies to speed timing only (with speed, acceleration and rate)",
+        ));
+    }
     let timing = if by_speed {
         Timing::Speed {
             speed: t
@@ -470,111 +464,175 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
                 .unwrap_or_else(|| vec![t.samples_per_segment.unwrap_or(1000)]),
         }
     };
-    let schedule = timing.schedule(&path)?;
+    let travel = TravelTiming {
+        speed: t.travel_speed,
+        acceleration: t.travel_acceleration,
+        rate: t.travel_rate,
+    };
+    timing.schedule_with_travel(path, &travel)
+}
 
-    // Wall and start.
-    let normal = Vec3::from(file.wall.normal.unwrap_or([1.0, 0.0, 0.0]));
-    let up = Vec3::from(file.wall.up.unwrap_or([0.0, 0.0, 1.0]));
-    let on_wall = file.start.on_wall.unwrap_or(false);
-    if on_wall && (file.start.joints.is_some() || file.start.joints_deg.is_some()) {
+/// Start joints, the wall, and where the pen starts relative to the drawing (see the
+/// module docs); `first_point` is the start of the file's first stroke.
+fn start_and_wall(
+    model: &Model,
+    start: &StartFile,
+    wall: &WallFile,
+    first_point: Point2,
+    notes: &mut Vec<String>,
+) -> Result<(Vec<f64>, Wall, PenStart)> {
+    let normal = Vec3::from(wall.normal.unwrap_or([1.0, 0.0, 0.0]));
+    let up = Vec3::from(wall.up.unwrap_or([0.0, 0.0, 1.0]));
+    let on_wall = start.on_wall.unwrap_or(false);
+    if on_wall && (start.joints.is_some() || start.joints_deg.is_some()) {
         return Err(invalid(
             "start",
             "give joints (or joints_deg) or on_wall = true, not both",
         ));
     }
-    if file.start.joints.is_some() && file.start.joints_deg.is_some() {
+    if start.joints.is_some() && start.joints_deg.is_some() {
         return Err(invalid("start", "give joints or joints_deg, not both"));
     }
-    let (start, wall) = if on_wall {
-        let point = file
-            .wall
+    if on_wall {
+        let point = wall
             .point
             .ok_or_else(|| invalid("wall.point", "is needed with start.on_wall = true"))?;
         let wall = Wall::new(Vec3::from(point), normal, up)?;
-        let guess = match (&file.start.guess, &file.start.guess_deg) {
-            (Some(g), None) => {
-                model.check_dimension("start.guess", g)?;
-                g.clone()
-            }
-            (None, Some(g)) => degrees_to_joints(&model, "start.guess_deg", g)?,
-            (None, None) => model
-                .joints()
-                .iter()
-                .map(|j| {
-                    j.limits.map_or(0.0, |[lo, hi]| {
-                        if lo <= 0.0 && hi >= 0.0 {
-                            0.0
-                        } else {
-                            (lo + hi) / 2.0
-                        }
-                    })
-                })
-                .collect(),
-            _ => return Err(invalid("start", "give guess or guess_deg, not both")),
-        };
-        let target = IkTarget {
-            position: wall.to_base(path.segments[0].start()),
-            tool_axis: -wall.normal,
-        };
-        let q = ik::solve_position_and_axis(&model, &target, &guess)
-            .map_err(|e| invalid("start.on_wall", e.to_string()))?;
-        notes.push(format!(
-            "start joints solved by inverse kinematics: [{}] deg",
-            q.iter()
-                .map(|v| format!("{:.3}", v.to_degrees()))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-        (q, wall)
+        let q = start_on_wall(model, start, &wall, first_point, notes)?;
+        Ok((q, wall, PenStart::FirstStroke))
     } else {
-        let start = match (&file.start.joints, &file.start.joints_deg) {
-            (Some(q), None) => {
-                model.check_dimension("start.joints", q)?;
-                q.clone()
-            }
-            (None, Some(q)) => degrees_to_joints(&model, "start.joints_deg", q)?,
-            _ => {
-                if model.dof() != 6 {
-                    return Err(invalid("start", "give joints, joints_deg or on_wall = true"));
-                }
-                report_start().to_vec()
-            }
-        };
-        if start.iter().any(|v| !v.is_finite()) {
-            return Err(invalid("start.joints", "must be finite numbers"));
-        }
-        let mut data = Data::new(&model);
-        let tip = algorithm::forward_kinematics(&model, &mut data, &start).translation;
-        let wall = match file.wall.point {
-            Some(point) => Wall::new(Vec3::from(point), normal, up)?,
+        let q = start_joints(model, start)?;
+        let mut data = Data::new(model);
+        let tip = algorithm::forward_kinematics(model, &mut data, &q).translation;
+        match wall.point {
             // The wall through the start pen tip, drawing origin placed so the drawing starts there.
             None => {
                 let probe = Wall::new(tip, normal, up)?;
-                let first = path.segments[0].start();
-                Wall::new(tip - probe.direction_to_base(first), normal, up)?
+                let wall = Wall::new(tip - probe.direction_to_base(first_point), normal, up)?;
+                Ok((q, wall, PenStart::FirstStroke))
             }
-        };
-        let first = wall.to_base(path.segments[0].start());
-        let gap = (first - tip).norm();
-        if gap > 1e-6 {
-            return Err(invalid(
-                "start",
-                format!(
-                    "the pen tip starts at ({:.4}, {:.4}, {:.4}) m but the drawing starts at ({:.4}, {:.4}, {:.4}) m, \
-                     {:.1} mm away: move wall.point or drawing.origin, or set start.on_wall = true",
-                    tip.x, tip.y, tip.z, first.x, first.y, first.z, gap * 1e3
-                ),
-            ));
+            Some(point) => {
+                let wall = Wall::new(Vec3::from(point), normal, up)?;
+                let pen_start = pen_start_on_wall(&wall, &tip, first_point, notes)?;
+                Ok((q, wall, pen_start))
+            }
         }
-        (start, wall)
-    };
+    }
+}
 
-    // Contact and solver.
-    let contact = Contact {
-        force: finite_non_negative("contact.force", file.contact.force.unwrap_or(5.0))?,
-        friction: finite_non_negative("contact.friction", file.contact.friction.unwrap_or(0.0))?,
+/// Start joints solved by IK: the pen tip at the first point, along `-normal`.
+fn start_on_wall(
+    model: &Model,
+    start: &StartFile,
+    wall: &Wall,
+    first_point: Point2,
+    notes: &mut Vec<String>,
+) -> Result<Vec<f64>> {
+    let guess = match (&start.guess, &start.guess_deg) {
+        (Some(g), None) => {
+            model.check_dimension("start.guess", g)?;
+            g.clone()
+        }
+        (None, Some(g)) => degrees_to_joints(model, "start.guess_deg", g)?,
+        (None, None) => model
+            .joints()
+            .iter()
+            .map(|j| {
+                j.limits.map_or(0.0, |[lo, hi]| {
+                    if lo <= 0.0 && hi >= 0.0 {
+                        0.0
+                    } else {
+                        (lo + hi) / 2.0
+                    }
+                })
+            })
+            .collect(),
+        _ => return Err(invalid("start", "give guess or guess_deg, not both")),
     };
-    let s = &file.solver;
+    let target = IkTarget {
+        position: wall.to_base(first_point),
+        tool_axis: -wall.normal,
+    };
+    let q = ik::solve_position_and_axis(model, &target, &guess)
+        .map_err(|e| invalid("start.on_wall", e.to_string()))?;
+    notes.push(format!(
+        "start joints solved by inverse kinematics: [{}] deg",
+        q.iter()
+            .map(|v| format!("{:.3}", v.to_degrees()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    Ok(q)
+}
+
+/// Start joints given in the file (or the report's, for a 6-joint arm).
+fn start_joints(model: &Model, start: &StartFile) -> Result<Vec<f64>> {
+    let q = match (&start.joints, &start.joints_deg) {
+        (Some(q), None) => {
+            model.check_dimension("start.joints", q)?;
+            q.clone()
+        }
+        (None, Some(q)) => degrees_to_joints(model, "start.joints_deg", q)?,
+        _ => {
+            if model.dof() != 6 {
+                return Err(invalid("start", "give joints, joints_deg or on_wall = true"));
+            }
+            report_start().to_vec()
+        }
+    };
+    if q.iter().any(|v| !v.is_finite()) {
+        return Err(invalid("start.joints", "must be finite numbers"));
+    }
+    Ok(q)
+}
+
+/// With given start joints and wall: the tip must be on the wall; if it is not on the first
+/// stroke's start, a pen-up move takes it there.
+fn pen_start_on_wall(
+    wall: &Wall,
+    tip: &Vec3,
+    first_point: Point2,
+    notes: &mut Vec<String>,
+) -> Result<PenStart> {
+    let first = wall.to_base(first_point);
+    let off_wall = wall.distance(tip);
+    if off_wall.abs() > 1e-6 {
+        return Err(invalid(
+            "start",
+            format!(
+                "the pen tip starts at ({:.4}, {:.4}, {:.4}) m, {:.1} mm off the wall (the drawing starts at \
+                 ({:.4}, {:.4}, {:.4}) m): move wall.point or drawing.origin, or set start.on_wall = true",
+                tip.x,
+                tip.y,
+                tip.z,
+                off_wall * 1e3,
+                first.x,
+                first.y,
+                first.z
+            ),
+        ));
+    }
+    if (first - tip).norm() <= CONNECT_TOLERANCE {
+        return Ok(PenStart::FirstStroke);
+    }
+    let at = wall.to_wall(tip);
+    notes.push(format!(
+        "the pen starts on the wall at ({:.4}, {:.4}) m, away from the drawing: a pen-up move takes it to the first stroke",
+        at[0], at[1]
+    ));
+    Ok(PenStart::At(at))
+}
+
+fn contact(file: &ContactFile) -> Result<Contact> {
+    Ok(Contact {
+        force: finite_non_negative("contact.force", file.force.unwrap_or(5.0))?,
+        friction: finite_non_negative("contact.friction", file.friction.unwrap_or(0.0))?,
+    })
+}
+
+/// The `[solver]` section: the damped solve, the integrator (its gains checked against the
+/// smallest step of `schedule`) and the tracking tolerance.
+fn solver(s: &SolverFile, schedule: &Schedule) -> Result<(DampedSolve, Integrator, f64)> {
     let defaults = DampedSolve::default();
     let solve = DampedSolve {
         cutoff: finite_positive("solver.cutoff", s.cutoff.unwrap_or(defaults.cutoff))?,
@@ -629,22 +687,7 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
     }
     let tracking_tolerance =
         finite_positive("solver.tracking_tolerance", s.tracking_tolerance.unwrap_or(1e-3))?;
-    Ok(Scenario {
-        name: file.name.unwrap_or_else(|| default_name.to_string()),
-        task: Task {
-            model,
-            start,
-            wall,
-            path,
-            schedule,
-            contact,
-            integrator,
-            solve,
-            dynamics,
-            tracking_tolerance,
-        },
-        notes,
-    })
+    Ok((solve, integrator, tracking_tolerance))
 }
 
 #[cfg(test)]

@@ -9,6 +9,13 @@
 //!   orientation error, `q += qd dt`: errors decay at rate `kp` instead of accumulating;
 //! - [`Integrator::Rk4`]: the open-loop ODE `q' = J(q)^+ [v(t); 0]` by classical Runge-Kutta.
 //!
+//! **Pen-up moves.** Between strokes the ideal path leaves the wall along its normal
+//! ([`Segment::PenUp`](super::drawing::Segment::PenUp)); the TCP follows it in 3-D the same
+//! way, and the tracking error is measured to that 3-D ideal path. A sample is *pen down*
+//! when the segment it ends is drawn (the start counts as segment 1): the sample where a
+//! stroke ends still presses, the one where the pen touches down again does not yet. With
+//! the pen up the wrench is exactly zero: no force, no friction.
+//!
 //! **Torques.** The wall pushes the pen with the wrench `F = [f n - mu f t; 0]` (normal
 //! force `f` along the wall normal `n`, Coulomb drag against the direction of travel `t`),
 //! base-frame components at the TCP. Quasi-static: `tau = g(q) - J(q)^T F`. Full:
@@ -99,6 +106,11 @@ pub struct Sample<'a> {
     pub time: f64,
     /// 1-based segment the sample ends (the start counts as segment 1).
     pub segment: usize,
+    /// 1-based stroke of that segment (a pen-up move counts to the stroke it leads to).
+    pub stroke: usize,
+    /// Whether the pen touches the wall (the segment the sample ends is drawn, not a
+    /// pen-up move); the wrench is zero otherwise.
+    pub pen_down: bool,
     /// Joint positions, rad or m.
     pub q: &'a [f64],
     /// Joint rates used for the step leaving this sample, rad/s or m/s.
@@ -205,8 +217,14 @@ impl Task {
     }
 
     fn xd_open_loop(&self, state: &PathState) -> Vector6<f64> {
-        let v = self.wall.direction_to_base(state.velocity);
+        let v = self.wall.direction_to_base(state.velocity) + self.wall.normal * state.height_velocity;
         Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0)
+    }
+
+    /// The ideal pen position of `state` in the base frame: on the wall, or above it by the
+    /// state's height during pen-up moves.
+    fn ideal_position(&self, state: &PathState) -> Vec3 {
+        self.wall.to_base(state.position) + self.wall.normal * state.height
     }
 
     /// The wall's wrench on the pen when travelling with `velocity` (base frame, m/s).
@@ -263,12 +281,21 @@ where
         inertial: vec![0.0; n],
     };
     let mut summary = Summary::new(model);
-    summary.closed_path = task.path.is_closed();
     summary.duration = task.schedule.duration();
     let mut q = task.start.clone();
     let target_rotation = algorithm::forward_kinematics(model, &mut s.data, &q).rotation;
     let mut first_tcp = None;
     let mut last_tcp = Vec3::zeros();
+    let strokes = task.path.stroke_numbers();
+    let closed_strokes = task.path.closed_strokes();
+    summary.closed_path = closed_strokes.iter().any(|&c| c);
+    summary.strokes = closed_strokes.len();
+    summary.pen_up_travel = task.path.pen_up_travel();
+    summary.file_order_travel = task.path.file_order_travel;
+    // Where the pen was when the current stroke started (for its closure error).
+    let mut stroke_start_tcp: Option<Vec3> = None;
+    let mut closure_error: f64 = 0.0;
+    let last_index = task.schedule.sample_count() - 1;
     for (index, node) in nodes(&task.schedule).enumerate() {
         if q.iter().any(|x| !x.is_finite()) {
             return Err(Error::NoSolution(format!(
@@ -283,9 +310,20 @@ where
         let tcp = s.data.base_from_tcp;
         let arrive = task.state(node.arrive_segment, node.arrive_local);
         let leave = task.state(node.leave_segment, node.leave_local);
-        let ideal = task.wall.to_base(arrive.position);
-        let velocity = task.wall.direction_to_base(leave.velocity);
-        let wrench = task.contact_wrench(&velocity);
+        let ideal = task.ideal_position(&arrive);
+        let pen_down = task.path.segments[node.arrive_segment].pen_down();
+        let leaves_down = task.path.segments[node.leave_segment].pen_down();
+        let wrench = if pen_down {
+            // Friction against the travel on the wall: at a stroke's end, the way it arrived.
+            let along = if leaves_down {
+                leave.velocity
+            } else {
+                arrive.velocity
+            };
+            task.contact_wrench(&task.wall.direction_to_base(along))
+        } else {
+            [0.0; 6]
+        };
         for i in 0..n {
             let column = s.data.jacobian.column(i);
             s.gravity[i] = s.data.gravity[i];
@@ -298,7 +336,7 @@ where
                 position_gain,
                 orientation_gain,
             } => {
-                let target = task.wall.to_base(leave.position);
+                let target = task.ideal_position(&leave);
                 let dp = (target - tcp.translation) * position_gain;
                 let dw = orientation_error(&tcp.rotation, &target_rotation) * orientation_gain;
                 let mut xd = task.xd_open_loop(&leave);
@@ -336,6 +374,8 @@ where
             index,
             time: node.time,
             segment: node.label,
+            stroke: strokes[node.arrive_segment],
+            pen_down,
             q: &q,
             qd: &s.qd,
             qdd: &s.qdd,
@@ -355,6 +395,17 @@ where
         record(task, &mut summary, &sample);
         first_tcp.get_or_insert(tcp.translation);
         last_tcp = tcp.translation;
+        // A stroke starts where the step leaving a sample is drawn after a pen-up move (or
+        // at the start), and ends where a drawn step is followed by a pen-up move (or the end).
+        if leaves_down && (index == 0 || !pen_down) {
+            stroke_start_tcp = Some(tcp.translation);
+        }
+        let stroke_ends = pen_down && (index == last_index || !leaves_down);
+        if stroke_ends && closed_strokes.get(sample.stroke - 1).copied().unwrap_or(false) {
+            if let Some(start) = stroke_start_tcp.take() {
+                closure_error = closure_error.max((tcp.translation - start).norm());
+            }
+        }
         if sink(&sample).is_break() {
             break;
         }
@@ -392,8 +443,13 @@ where
         }
         s.previous_qd.copy_from_slice(&s.qd);
     }
-    let first_tcp = first_tcp.unwrap_or_default();
-    summary.closure_error = (last_tcp - first_tcp).norm();
+    summary.closure_error =
+        if task.path.stroke_count() > 1 || task.path.segments.iter().any(|s| !s.pen_down()) {
+            closure_error
+        } else {
+            // One stroke: where the pen ended against where it started, as always.
+            (last_tcp - first_tcp.unwrap_or_default()).norm()
+        };
     let last = task.path.segments.len() - 1;
     let end = task.wall.to_base(task.path.segments[last].end());
     summary.end_error = (last_tcp - end).norm();
@@ -414,9 +470,11 @@ fn record(task: &Task, summary: &mut Summary, sample: &Sample) {
         summary.max_tracking_error = sample.tracking_error;
         summary.max_tracking_error_time = sample.time;
     }
-    summary.max_wall_distance = summary
-        .max_wall_distance
-        .max(task.wall.distance(&sample.tcp).abs());
+    if sample.pen_down {
+        summary.max_wall_distance = summary
+            .max_wall_distance
+            .max(task.wall.distance(&sample.tcp).abs());
+    }
     summary.max_orientation_error = summary.max_orientation_error.max(sample.orientation_error);
     if sample.sigma_min < summary.min_singular_value {
         summary.min_singular_value = sample.sigma_min;

@@ -160,17 +160,24 @@ pub struct Summary {
     pub max_tracking_error: f64,
     /// Time of the largest tracking error, s.
     pub max_tracking_error_time: f64,
-    /// Largest distance of the pen from the wall plane (either side), m.
+    /// Largest distance of the pen from the wall plane (either side) while the pen is down, m.
     pub max_wall_distance: f64,
     /// Largest orientation error from the start orientation, rad.
     pub max_orientation_error: f64,
     /// Distance between where the pen ended and where it started, m. For a closed drawing it
-    /// is the gap left in the drawn shape.
+    /// is the gap left in the drawn shape. With several strokes or pen-up moves: the largest
+    /// such gap over the closed strokes (0 if none is closed).
     pub closure_error: f64,
     /// Distance between the pen's end and the ideal end of the path, m.
     pub end_error: f64,
-    /// Whether the ideal drawing is closed.
+    /// Whether the ideal drawing is closed (with several strokes: whether any stroke is).
     pub closed_path: bool,
+    /// Number of strokes.
+    pub strokes: usize,
+    /// In-plane pen-up travel in the order drawn, m (end of a stroke to start of the next).
+    pub pen_up_travel: f64,
+    /// What the pen-up travel would be in the file's order and directions, m.
+    pub file_order_travel: f64,
     /// Smallest `sigma_min` of the Jacobian met, and at what time.
     pub min_singular_value: f64,
     /// Time of `min_singular_value`, s.
@@ -209,6 +216,9 @@ impl Summary {
             closure_error: 0.0,
             end_error: 0.0,
             closed_path: false,
+            strokes: 0,
+            pen_up_travel: 0.0,
+            file_order_travel: 0.0,
             min_singular_value: f64::INFINITY,
             min_singular_value_time: 0.0,
             singular_samples: 0,

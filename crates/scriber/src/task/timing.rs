@@ -7,6 +7,11 @@
 //! - **speed** with an acceleration limit: each segment starts and ends at rest with a
 //!   trapezoidal speed profile (triangular when too short to reach the speed), sampled at
 //!   a given rate (the step is shortened so a whole number fits each segment).
+//!
+//! Pen-up moves (lift, travel, lower) are segments too, timed by the same model at their own
+//! speed ([`TravelTiming`]): per segment, each at constant speed, sampled at the drawing's
+//! mean sample rate unless told otherwise; with a speed profile, each a trapezoid of its own
+//! speed. Per-segment `durations` and `samples` lists count the drawn segments only.
 
 use super::drawing::{Path, Point2};
 use crate::error::{Error, Result};
@@ -30,6 +35,20 @@ pub enum Timing {
         /// Sample rate, Hz.
         rate: f64,
     },
+}
+
+/// How pen-up moves are timed; fields left `None` take the defaults below.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TravelTiming {
+    /// Speed of pen-up moves, m/s. Default: [`Timing::Speed`]'s `speed`; per segment, the
+    /// drawing's mean speed (drawn length over drawing time).
+    pub speed: Option<f64>,
+    /// Acceleration limit of pen-up moves, m/s^2 ([`Timing::Speed`] only; default its
+    /// `acceleration`).
+    pub acceleration: Option<f64>,
+    /// Sample rate of pen-up moves, Hz ([`Timing::PerSegment`] only; default the drawing's
+    /// mean sample rate, steps over drawing time). [`Timing::Speed`] uses its `rate`.
+    pub rate: Option<f64>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,15 +154,42 @@ impl Timing {
     /// speeds, rates or zero steps, or a list whose length matches neither 1 nor the number
     /// of segments.
     pub fn schedule(&self, path: &Path) -> Result<Schedule> {
-        let count = path.segments.len();
-        let mut segments = Vec::with_capacity(count);
+        self.schedule_with_travel(path, &TravelTiming::default())
+    }
+
+    /// Times `path`, its pen-up moves as `travel` says.
+    ///
+    /// # Errors
+    /// As [`Timing::schedule`], and `timing.travel_speed`, `timing.travel_acceleration` or
+    /// `timing.travel_rate` when not a finite number > 0.
+    pub fn schedule_with_travel(&self, path: &Path, travel: &TravelTiming) -> Result<Schedule> {
+        let drawn = path.segments.iter().filter(|s| s.pen_down()).count();
+        let mut segments = Vec::with_capacity(path.segments.len());
         let mut start_time = 0.0;
+        let mut push = |duration: f64, steps: usize, length: f64, law: Law| {
+            segments.push(SegmentTiming {
+                start_time,
+                duration,
+                steps,
+                length,
+                law,
+            });
+            start_time += duration;
+        };
+        let checked = |field: &str, value: Option<f64>, default: f64| -> Result<f64> {
+            match value {
+                Some(v) if !(v.is_finite() && v > 0.0) => {
+                    Err(bad(field, format!("must be a finite number > 0, got {v}")))
+                }
+                Some(v) => Ok(v),
+                None => Ok(default),
+            }
+        };
         match self {
             Timing::PerSegment { durations, samples } => {
-                let durations = per_segment("durations", durations, count)?;
-                let samples = per_segment("samples", samples, count)?;
-                for (k, segment) in path.segments.iter().enumerate() {
-                    let (duration, steps) = (durations[k], samples[k]);
+                let durations = per_segment("durations", durations, drawn)?;
+                let samples = per_segment("samples", samples, drawn)?;
+                for (k, (&duration, &steps)) in durations.iter().zip(&samples).enumerate() {
                     if !(duration.is_finite() && duration > 0.0) {
                         return Err(bad(
                             "durations",
@@ -153,17 +199,30 @@ impl Timing {
                     if steps == 0 {
                         return Err(bad("samples", format!("segment {}: must be at least 1", k + 1)));
                     }
+                }
+                let drawing_time: f64 = durations.iter().sum();
+                let steps_total = samples.iter().sum::<usize>() as f64;
+                let travel_speed = checked("travel_speed", travel.speed, path.drawn_length() / drawing_time)?;
+                let travel_rate = checked("travel_rate", travel.rate, steps_total / drawing_time)?;
+                let mut k = 0;
+                for segment in &path.segments {
                     let length = segment.length();
-                    segments.push(SegmentTiming {
-                        start_time,
-                        duration,
-                        steps,
-                        length,
-                        law: Law::Constant {
-                            speed: length / duration,
-                        },
-                    });
-                    start_time += duration;
+                    if segment.pen_down() {
+                        let (duration, steps) = (durations[k], samples[k]);
+                        k += 1;
+                        push(
+                            duration,
+                            steps,
+                            length,
+                            Law::Constant {
+                                speed: length / duration,
+                            },
+                        );
+                    } else {
+                        let duration = length / travel_speed;
+                        let steps = ((duration * travel_rate).ceil() as usize).max(1);
+                        push(duration, steps, length, Law::Constant { speed: travel_speed });
+                    }
                 }
             }
             Timing::Speed {
@@ -176,11 +235,18 @@ impl Timing {
                         return Err(bad(field, format!("must be a finite number > 0, got {value}")));
                     }
                 }
+                let travel_speed = checked("travel_speed", travel.speed, *speed)?;
+                let travel_acceleration = checked("travel_acceleration", travel.acceleration, *acceleration)?;
                 for segment in &path.segments {
                     let length = segment.length();
+                    let (speed, acceleration) = if segment.pen_down() {
+                        (*speed, *acceleration)
+                    } else {
+                        (travel_speed, travel_acceleration)
+                    };
                     let (peak, ramp, cruise) = if length >= speed * speed / acceleration {
                         (
-                            *speed,
+                            speed,
                             speed / acceleration,
                             (length - speed * speed / acceleration) / speed,
                         )
@@ -190,19 +256,17 @@ impl Timing {
                     };
                     let duration = 2.0 * ramp + cruise;
                     let steps = ((duration * rate).ceil() as usize).max(1);
-                    segments.push(SegmentTiming {
-                        start_time,
+                    push(
                         duration,
                         steps,
                         length,
-                        law: Law::Trapezoid {
+                        Law::Trapezoid {
                             peak,
-                            acceleration: *acceleration,
+                            acceleration,
                             ramp,
                             cruise,
                         },
-                    });
-                    start_time += duration;
+                    );
                 }
             }
         }
@@ -219,6 +283,12 @@ pub struct PathState {
     pub velocity: Point2,
     /// Acceleration, m/s^2.
     pub acceleration: Point2,
+    /// Height above the wall, m (0 with the pen down).
+    pub height: f64,
+    /// Rate of the height, m/s.
+    pub height_velocity: f64,
+    /// Second derivative of the height, m/s^2.
+    pub height_acceleration: f64,
 }
 
 impl Schedule {
@@ -249,6 +319,9 @@ impl Schedule {
             position: point.position,
             velocity: [tx * sd, ty * sd],
             acceleration: [tx * sdd + cx * sd * sd, ty * sdd + cy * sd * sd],
+            height: point.height,
+            height_velocity: point.height_tangent * sd,
+            height_acceleration: point.height_tangent * sdd,
         }
     }
 }
@@ -264,6 +337,7 @@ mod tests {
                 start: [0.0, 0.0],
                 end: [length, 0.0],
             }],
+            file_order_travel: 0.0,
         }
     }
 
@@ -307,7 +381,7 @@ mod tests {
         let arch = crate::task::drawing::Shape::Arch {
             center: [0.0, -0.05],
             radius: 0.05,
-            height: 0.05,
+            height: Some(0.05),
         };
         let path = Path::from_shapes(&[arch], [0.0, 0.0], 1.0).unwrap();
         let schedule = Timing::report().schedule(&path).unwrap();
