@@ -156,6 +156,8 @@ fn shape(dir: &std::path::Path) -> Result<()> {
         ideal: &ideal,
         drawn: &drawn,
         start: ideal[0],
+        travel: &[],
+        stroke_starts: &[],
     };
     let start = Instant::now();
     write_shape(&dir.join("shape.svg"), &dir.join("shape.png"), &plot)?;

@@ -27,7 +27,10 @@ struct PlotData {
     bucket: Vec<Vec<(f64, f64)>>,
     bucket_start: f64,
     bucket_len: usize,
+    /// The pen tip on the wall while the pen is down, mm; strokes separated by NaN.
     drawn: Vec<[f64; 2]>,
+    /// Whether the previous sample had the pen down.
+    pen_down: Option<bool>,
 }
 
 impl PlotData {
@@ -40,13 +43,23 @@ impl PlotData {
             bucket_start: 0.0,
             bucket_len: 0,
             drawn: Vec::new(),
+            pen_down: None,
         }
     }
 
     fn add(&mut self, sample: &Sample, wall_mm: [f64; 2]) {
+        // Every change of the pen is kept, so strokes start and end where they do.
+        match (self.pen_down, sample.pen_down) {
+            (Some(false), true) | (None, true) => self.drawn.push(wall_mm),
+            (Some(true), false) => self.drawn.extend([wall_mm, [f64::NAN, f64::NAN]]),
+            _ => {}
+        }
+        self.pen_down = Some(sample.pen_down);
         if self.bucket_len == 0 {
             self.bucket_start = sample.time;
-            self.drawn.push(wall_mm);
+            if sample.pen_down {
+                self.drawn.push(wall_mm);
+            }
         }
         for (s, values) in [
             sample.tau,
@@ -91,7 +104,9 @@ impl PlotData {
             }
         }
         self.bucket_len = 0;
-        self.drawn.push(wall_mm);
+        if self.pen_down != Some(false) {
+            self.drawn.push(wall_mm);
+        }
     }
 }
 
@@ -123,6 +138,8 @@ fn csv_header(task: &Task) -> Vec<String> {
     }
     h.push("manipulability".into());
     h.push("sigma_min".into());
+    h.push("stroke".into());
+    h.push("pen_down".into());
     h
 }
 
@@ -151,6 +168,8 @@ fn csv_row(sample: &Sample, row: &mut csv::ByteRecord, number: &mut ryu::Buffer)
     }
     push(sample.manipulability);
     push(sample.sigma_min);
+    row.push_field(integer_digits(sample.stroke, &mut digits));
+    row.push_field(if sample.pen_down { b"1" } else { b"0" });
 }
 
 /// The decimal digits of `value`, written into `buffer`.
@@ -217,6 +236,12 @@ fn summary_json(scenario: &Scenario, summary: &Summary, seconds: f64) -> Value {
             "min_manipulability": summary.min_manipulability,
             "min_rank": summary.min_rank,
         },
+        "strokes": {
+            "count": summary.strokes,
+            "pen_up_travel_m": summary.pen_up_travel,
+            "file_order_pen_up_travel_m": summary.file_order_travel,
+            "drawn_length_m": task.path.drawn_length(),
+        },
         "violations": summary.violations.iter().map(|v| json!({
             "kind": v.kind.label(), "joint": v.joint, "time_s": v.time, "segment": v.segment,
             "value": v.value, "limit": v.limit, "samples": v.samples, "worst": v.worst,
@@ -281,6 +306,14 @@ fn print_summary(scenario: &Scenario, summary: &Summary) {
         summary.end_error * 1e3,
         summary.max_orientation_error.to_degrees()
     );
+    if summary.strokes > 1 || summary.pen_up_travel > 0.0 {
+        println!(
+            "strokes: {} drawn, pen-up travel {:.1} mm ({:.1} mm in file order)",
+            summary.strokes,
+            summary.pen_up_travel * 1e3,
+            summary.file_order_travel * 1e3
+        );
+    }
     for w in &summary.warnings {
         eprintln!("warning: {w}");
     }
@@ -386,13 +419,25 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
 
 fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> Result<()> {
     let task = &scenario.task;
-    let ideal: Vec<[f64; 2]> = task
-        .path
-        .polyline(96)
+    let mm = |p: &[f64; 2]| [p[0] * 1e3, p[1] * 1e3];
+    let gap = [f64::NAN, f64::NAN];
+    let strokes = task.path.stroke_polylines(96);
+    let ideal: Vec<[f64; 2]> = strokes
         .iter()
-        .map(|p| [p[0] * 1e3, p[1] * 1e3])
+        .flat_map(|stroke| stroke.iter().map(mm).chain(std::iter::once(gap)))
         .collect();
-    let start = ideal[0];
+    let travel: Vec<[f64; 2]> = task
+        .path
+        .travel_moves()
+        .iter()
+        .flat_map(|[a, b]| [mm(a), mm(b), gap])
+        .collect();
+    let stroke_starts: Vec<[f64; 2]> = if strokes.len() > 1 {
+        strokes.iter().map(|stroke| mm(&stroke[0])).collect()
+    } else {
+        Vec::new()
+    };
+    let start = mm(&task.path.segments[0].start());
     let title = format!("{}: drawn path on the wall", scenario.name);
     plot::write_shape(
         &out.join("shape.svg"),
@@ -402,6 +447,8 @@ fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> 
             ideal: &ideal,
             drawn: &plots.drawn,
             start,
+            travel: &travel,
+            stroke_starts: &stroke_starts,
         },
     )?;
     let labels: Vec<String> = (1..=task.model.dof()).map(|i| format!("joint {i}")).collect();

@@ -71,6 +71,8 @@ const IDEAL_COLOR: RGBColor = RGBColor(110, 110, 110);
 const IDEAL_BAND_COLOR: RGBColor = RGBColor(214, 214, 214);
 const IDEAL_BAND_WIDTH: u32 = 10;
 const START_COLOR: RGBColor = RGBColor(200, 30, 30);
+/// Colour of pen-up travel and stroke numbers.
+const TRAVEL_COLOR: RGBColor = RGBColor(230, 120, 20);
 
 /// One line series drawn in every joint panel (e.g. "total", "gravity",
 /// "contact", "inertial").
@@ -120,7 +122,16 @@ pub struct ShapePlot<'a> {
     pub drawn: &'a [[f64; 2]],
     /// Start point in mm, marked with a dot and "start".
     pub start: [f64; 2],
+    /// Pen-up travel in mm (in the wall plane), runs separated by non-finite points; drawn
+    /// thin and dashed.
+    pub travel: &'a [[f64; 2]],
+    /// Where each stroke starts, mm, in drawing order: numbered 1, 2, ... (up to
+    /// [`MAX_STROKE_LABELS`] strokes; more would only clutter).
+    pub stroke_starts: &'a [[f64; 2]],
 }
+
+/// Most stroke numbers a shape figure shows.
+pub const MAX_STROKE_LABELS: usize = 60;
 
 /// Writes the joint-torque figure as SVG to `svg_path` and as PNG to
 /// `png_path`.
@@ -1345,6 +1356,8 @@ struct ShapeFigure {
     title: String,
     ideal: Vec<[f64; 2]>,
     drawn: Vec<[f64; 2]>,
+    travel: Vec<[f64; 2]>,
+    stroke_starts: Vec<[f64; 2]>,
     start: Option<(f64, f64)>,
     /// Bounds of everything, without margins: `(x0, x1, y0, y1)`.
     bounds: (f64, f64, f64, f64),
@@ -1361,6 +1374,7 @@ fn prepare_shape(plot: &ShapePlot) -> Result<ShapeFigure> {
         plot.ideal
             .iter()
             .chain(plot.drawn.iter())
+            .chain(plot.travel.iter())
             .filter(finite)
             .chain(start_pt)
     };
@@ -1374,6 +1388,16 @@ fn prepare_shape(plot: &ShapePlot) -> Result<ShapeFigure> {
         title: plot.title.to_string(),
         ideal: plot.ideal.to_vec(),
         drawn: plot.drawn.to_vec(),
+        travel: plot.travel.to_vec(),
+        stroke_starts: if plot.stroke_starts.len() <= MAX_STROKE_LABELS {
+            plot.stroke_starts
+                .iter()
+                .copied()
+                .filter(|p| finite(&p))
+                .collect()
+        } else {
+            Vec::new()
+        },
         start: start_pt.map(|p| (p[0], p[1])),
         bounds: (x0, x1, y0, y1),
     })
@@ -1510,6 +1534,20 @@ fn draw_shape<DB: DrawingBackend>(
                     + DashedPathElement::new(vec![(0, 0), (28, 0)], 8, 5, ideal_style)
             });
     }
+    // Pen-up travel: thin, dashed, in its own colour, under the drawn path.
+    let travel = thin_path(&fig.travel, 1.5 * mm_per_px);
+    for run in &travel {
+        for dash in dashes(run, scale, 6.0, 5.0) {
+            draw_polyline(&mut chart, &dash, TRAVEL_COLOR, 2, raster, scale)?;
+        }
+    }
+    if !travel.is_empty() {
+        let travel_style = TRAVEL_COLOR.stroke_width(2);
+        chart
+            .draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+            .label("pen up")
+            .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + 28, y)], 6, 5, travel_style));
+    }
     let mut labelled = false;
     for run in &drawn {
         let s = draw_polyline(&mut chart, run, MAIN_COLOR, 3, raster, scale)?;
@@ -1519,10 +1557,18 @@ fn draw_shape<DB: DrawingBackend>(
             labelled = true;
         }
     }
+    // Stroke order: the number of each stroke beside its start.
+    let number_style = text_style(TICK_SIZE - 2.0, TRAVEL_COLOR).pos(Pos::new(HPos::Left, VPos::Bottom));
+    chart.draw_series(fig.stroke_starts.iter().enumerate().map(|(k, p)| {
+        EmptyElement::at((p[0], p[1]))
+            + Circle::new((0, 0), 3, TRAVEL_COLOR.filled())
+            + Text::new(format!("{}", k + 1), (4, -3), number_style.clone())
+    }))?;
     let norm = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
     let mut shapes: Vec<Vec<(f64, f64)>> = ideal
         .iter()
         .chain(drawn.iter())
+        .chain(travel.iter())
         .map(|run| run.iter().copied().map(norm).collect())
         .collect();
     if let Some(p) = fig.start {
@@ -1604,9 +1650,14 @@ fn draw_shape<DB: DrawingBackend>(
     }
 
     // Legend where it covers the least.
-    let labels: Vec<&str> = ["ideal", "drawn", "start"]
+    let labels: Vec<&str> = ["ideal", "pen up", "drawn", "start"]
         .into_iter()
-        .zip([!ideal.is_empty(), !drawn.is_empty(), fig.start.is_some()])
+        .zip([
+            !ideal.is_empty(),
+            !fig.travel.is_empty(),
+            !drawn.is_empty(),
+            fig.start.is_some(),
+        ])
         .filter_map(|(l, present)| present.then_some(l))
         .collect();
     let (bw, bh) = legend_box_px(&labels, 36, 8);
@@ -1724,6 +1775,8 @@ mod tests {
             ideal: &ideal,
             drawn: &drawn,
             start: [30.0, 0.0],
+            travel: &[],
+            stroke_starts: &[],
         };
         let svg = dir.path().join("shape.svg");
         let png = dir.path().join("shape.png");
@@ -1757,6 +1810,8 @@ mod tests {
             ideal: &[],
             drawn: &[],
             start: [0.0, 0.0],
+            travel: &[],
+            stroke_starts: &[],
         };
         assert!(write_shape(&svg, &png, &shape).is_err());
         assert!(!svg.exists() && !png.exists());
@@ -1798,6 +1853,8 @@ mod tests {
             ideal: &[[5.0, 5.0]],
             drawn: &[[f64::NAN, f64::INFINITY]],
             start: [f64::NAN, 0.0],
+            travel: &[],
+            stroke_starts: &[],
         };
         write_shape(&svg, &png, &shape).unwrap();
         let all_nan = ShapePlot {
@@ -1805,6 +1862,8 @@ mod tests {
             ideal: &[[f64::NAN, 0.0]],
             drawn: &[],
             start: [f64::NAN, 0.0],
+            travel: &[],
+            stroke_starts: &[],
         };
         assert!(write_shape(&svg, &png, &all_nan).is_err());
     }
@@ -1844,6 +1903,8 @@ mod tests {
             ideal: &[[0.0, 0.0], [1.0, 1.0]],
             drawn: &[],
             start: [0.0, 0.0],
+            travel: &[],
+            stroke_starts: &[],
         };
         // The PNG cannot be written: the SVG must stay as it was, and no
         // temporary file may be left.
@@ -1863,6 +1924,8 @@ mod tests {
             ideal: &[[0.0, 0.0], [1.0, 1.0]],
             drawn: &[],
             start: [0.0, 0.0],
+            travel: &[],
+            stroke_starts: &[],
         };
         let svg = Path::new("/nonexistent-scriber-dir/shape.svg");
         let err = format!(
@@ -1922,6 +1985,8 @@ mod tests {
             ideal: &path,
             drawn: &path,
             start: path[0],
+            travel: &[],
+            stroke_starts: &[],
         };
         write_shape(&dir.path().join("s.svg"), &dir.path().join("s.png"), &shape).unwrap();
         let svg_len = std::fs::metadata(dir.path().join("s.svg")).unwrap().len();

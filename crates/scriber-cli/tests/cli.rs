@@ -1395,3 +1395,45 @@ fn draw_writes_into_scriber_out_in_the_working_folder_by_default() {
     expected.sort_unstable();
     assert_eq!(files.keys().collect::<Vec<_>>(), expected);
 }
+
+/// Several strokes: `stroke` and `pen_down` are the last columns, the contact torque is
+/// exactly zero in every pen-up row and not in pen-down rows, `summary.json` gives the
+/// pen-up travel (by hand: each square starts and ends at its lower-left corner, 6 cm
+/// apart), and the shape plot draws the pen-up travel.
+#[test]
+fn draw_with_strokes_writes_stroke_and_pen_down_columns() {
+    let run = draw_run(&[&path_arg(&fixture("strokes.toml"))]);
+    assert_success(&run.output);
+    assert_outputs(&run, &OUTPUTS);
+    let table = run.table();
+    let n = table.header.len();
+    assert_eq!(table.header[n - 3..], ["sigma_min", "stroke", "pen_down"]);
+    let (mut up, mut down) = (0, 0);
+    for row in 0..table.rows.len() {
+        let contact = table.joint_values(row, "contact", "Nm");
+        match table.text(row, "pen_down") {
+            "0" => {
+                up += 1;
+                assert!(contact.iter().all(|&c| c == 0.0), "row {row}: {contact:?}");
+            }
+            "1" => {
+                down += 1;
+                assert!(contact.iter().any(|&c| c.abs() > 1e-3), "row {row}: {contact:?}");
+            }
+            other => panic!("row {row}: pen_down `{other}`"),
+        }
+    }
+    assert!(up > 10 && down > 100, "{up} up, {down} down");
+    let strokes: Vec<&str> = table.rows.iter().map(|r| r[n - 2].as_str()).collect();
+    assert_eq!((strokes[0], strokes[strokes.len() - 1]), ("1", "2"));
+    let summary = run.summary();
+    let s = key(&summary, "strokes");
+    assert_eq!(s["count"].as_u64(), Some(2));
+    assert!(close(s["pen_up_travel_m"].as_f64().unwrap(), 0.06, 1e-12), "{s}");
+    assert!(
+        close(s["file_order_pen_up_travel_m"].as_f64().unwrap(), 0.06, 1e-12),
+        "{s}"
+    );
+    assert!(run.text("shape.svg").contains("pen up"));
+    assert!(stdout_of(&run.output).contains("strokes: 2 drawn"));
+}
