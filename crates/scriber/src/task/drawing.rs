@@ -687,7 +687,7 @@ impl Path {
         };
         let mut segments = Vec::new();
         let mut pen: Option<Point2> = match moves.start {
-            PenStart::FirstStroke => None,
+            PenStart::FirstStroke | PenStart::Free => None,
             PenStart::At(p) => Some(p),
         };
         for &(k, reversed) in &tour {

@@ -28,15 +28,22 @@ pub enum Order {
 /// Where the pen is when the drawing starts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PenStart {
-    /// On the start of the file's first stroke: that stroke stays first, in its direction
-    /// (as vpype's `linesort`).
+    /// On the start of the file's first stroke: that stroke stays first, in its direction.
     FirstStroke,
+    /// Anywhere: no stroke is fixed and no travel to the first is counted (what vpype's
+    /// `linesort --two-opt` optimises).
+    Free,
     /// On the wall at this point (wall coordinates, m); the first stroke is free.
     At(Point2),
 }
 
 fn distance(a: Point2, b: Point2) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
+    squared_distance(a, b).sqrt()
+}
+
+fn squared_distance(a: Point2, b: Point2) -> f64 {
+    let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+    dx * dx + dy * dy
 }
 
 /// The point where stroke `(k, reversed)` starts.
@@ -65,181 +72,364 @@ pub fn pen_up_travel(ends: &[[Point2; 2]], order: &[(usize, bool)], start: PenSt
 /// A short order of the strokes with ends `ends[k] = [start, end]`: every stroke once, as
 /// `(index, reversed)` (see the module docs).
 pub fn shortest(ends: &[[Point2; 2]], start: PenStart) -> Vec<(usize, bool)> {
-    let mut tour = greedy(ends, start);
-    let fixed = usize::from(start == PenStart::FirstStroke);
-    let origin = match start {
-        PenStart::At(p) => p,
-        PenStart::FirstStroke => [f64::NAN, f64::NAN],
-    };
-    let mut tour_ends: Vec<[Point2; 2]> = tour.iter().map(|&s| [entry(ends, s), exit(ends, s)]).collect();
-    // Each round can only shorten the tour; the cap guards against float ties cycling.
-    for _ in 0..100 {
-        let improved_2opt = two_opt(&mut tour, &mut tour_ends, fixed, origin);
-        let improved_or = or_opt(&mut tour, &mut tour_ends, fixed, origin);
+    if ends.is_empty() {
+        return Vec::new();
+    }
+    let neighbours = neighbours(ends, NEIGHBOURS);
+    let mut tour = Tour::new(ends, greedy(ends, start, &neighbours), start);
+    // Each round only shortens the tour; the cap guards against float ties cycling.
+    for _ in 0..1000 {
+        let improved_2opt = tour.two_opt(&neighbours);
+        let improved_or = tour.or_opt(&neighbours);
         if !improved_2opt && !improved_or {
             break;
         }
     }
-    tour
+    tour.order
 }
 
-/// Greedy nearest neighbour from the start.
-fn greedy(ends: &[[Point2; 2]], start: PenStart) -> Vec<(usize, bool)> {
+/// Greedy nearest neighbour from the start (for [`PenStart::Free`], from the first
+/// stroke, as vpype): the nearest free end among the pen's candidate neighbours (sorted, so
+/// the first free one is the nearest of all), else by a scan of the free strokes.
+fn greedy(ends: &[[Point2; 2]], start: PenStart, neighbours: &[Vec<u32>]) -> Vec<(usize, bool)> {
     let n = ends.len();
+    // Free strokes in a list with slots, for removal in constant time.
     let mut free: Vec<usize> = (0..n).collect();
+    let mut slot: Vec<usize> = (0..n).collect();
     let mut tour = Vec::with_capacity(n);
-    let mut pen = match start {
-        PenStart::FirstStroke => {
-            if n == 0 {
-                return tour;
-            }
-            free.swap_remove(0);
-            tour.push((0, false));
-            ends[0][1]
+    let take = |k: usize, free: &mut Vec<usize>, slot: &mut Vec<usize>| {
+        let s = slot[k];
+        let last = *free.last().expect("a free stroke");
+        free.swap_remove(s);
+        if last != k {
+            slot[last] = s;
         }
-        PenStart::At(p) => p,
+    };
+    // The pen's position and, when it is a stroke end, that end's id.
+    let (mut pen, mut pen_id) = match start {
+        PenStart::FirstStroke | PenStart::Free => {
+            take(0, &mut free, &mut slot);
+            tour.push((0, false));
+            (ends[0][1], Some(1u32))
+        }
+        PenStart::At(p) => (p, None),
     };
     while !free.is_empty() {
-        let mut best = (f64::INFINITY, 0, false);
-        for (slot, &k) in free.iter().enumerate() {
-            for reversed in [false, true] {
-                let d = distance(pen, ends[k][usize::from(reversed)]);
-                if d < best.0 {
-                    best = (d, slot, reversed);
+        let near = pen_id.and_then(|id| {
+            neighbours[id as usize]
+                .iter()
+                .find(|&&e| !used_at(&free, &slot, e as usize / 2))
+                .map(|&e| (e as usize / 2, e % 2 == 1))
+        });
+        let (k, reversed) = near.unwrap_or_else(|| {
+            let mut best = (f64::INFINITY, 0, false);
+            for &k in free.iter() {
+                for reversed in [false, true] {
+                    let d = squared_distance(pen, ends[k][usize::from(reversed)]);
+                    if d < best.0 {
+                        best = (d, k, reversed);
+                    }
                 }
             }
-        }
-        let k = free.swap_remove(best.1);
-        tour.push((k, best.2));
-        pen = ends[k][usize::from(!best.2)];
+            (best.1, best.2)
+        });
+        take(k, &mut free, &mut slot);
+        tour.push((k, reversed));
+        pen = ends[k][usize::from(!reversed)];
+        pen_id = Some((2 * k + usize::from(!reversed)) as u32);
     }
     tour
 }
+
+/// Whether stroke `k` is no longer free.
+fn used_at(free: &[usize], slot: &[usize], k: usize) -> bool {
+    free.get(slot[k]) != Some(&k)
+}
+
+/// Candidate neighbours a stroke end: moves are only tried towards these.
+const NEIGHBOURS: usize = 10;
 
 /// Smallest gain that counts as an improvement, m (below it, float noise).
 const GAIN: f64 = 1e-12;
 
-/// The point before position `i`: the previous stroke's exit, or the pen's start.
-fn before(tour_ends: &[[Point2; 2]], i: usize, origin: Point2) -> Point2 {
-    if i == 0 {
-        origin
-    } else {
-        tour_ends[i - 1][1]
+/// For every stroke end `2 k + side` (`side` 0 the start, 1 the end of stroke `k`), the
+/// ends of other strokes nearest to it, nearest first, at most `count`: a uniform grid of
+/// about two ends a cell, searched ring by ring.
+fn neighbours(ends: &[[Point2; 2]], count: usize) -> Vec<Vec<u32>> {
+    let points: Vec<Point2> = ends.iter().flat_map(|e| [e[0], e[1]]).collect();
+    let m = points.len();
+    let (mut x0, mut x1, mut y0, mut y1) =
+        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for p in &points {
+        x0 = x0.min(p[0]);
+        x1 = x1.max(p[0]);
+        y0 = y0.min(p[1]);
+        y1 = y1.max(p[1]);
     }
-}
-
-fn reverse_run(tour: &mut [(usize, bool)], tour_ends: &mut [[Point2; 2]], i: usize, j: usize) {
-    tour[i..=j].reverse();
-    tour_ends[i..=j].reverse();
-    for k in i..=j {
-        tour[k].1 = !tour[k].1;
-        tour_ends[k].swap(0, 1);
+    let side = ((x1 - x0).max(y1 - y0)).max(1e-12);
+    let cells_per_side = ((m as f64 / 2.0).sqrt().ceil() as usize).clamp(1, 2048);
+    let cell = side / cells_per_side as f64;
+    let index = |v: f64, lo: f64| (((v - lo) / cell) as usize).min(cells_per_side - 1);
+    let mut grid: Vec<Vec<u32>> = vec![Vec::new(); cells_per_side * cells_per_side];
+    for (id, p) in points.iter().enumerate() {
+        grid[index(p[1], y0) * cells_per_side + index(p[0], x0)].push(id as u32);
     }
-}
-
-/// 2-opt with reversal, first improvement, until no move helps. Returns whether it
-/// improved anything.
-fn two_opt(tour: &mut [(usize, bool)], tour_ends: &mut [[Point2; 2]], fixed: usize, origin: Point2) -> bool {
-    let n = tour.len();
-    let mut any = false;
-    loop {
-        let mut improved = false;
-        for i in fixed..n {
-            let prev = before(tour_ends, i, origin);
-            // With no pen start and i = 0 there is no edge before the run.
-            let open_start = !prev[0].is_finite();
-            for j in i..n {
-                let a = tour_ends[i][0];
-                let b = tour_ends[j][1];
-                let (mut old, mut new) = if open_start {
-                    (0.0, 0.0)
-                } else {
-                    (distance(prev, a), distance(prev, b))
-                };
-                if j + 1 < n {
-                    let next = tour_ends[j + 1][0];
-                    old += distance(b, next);
-                    new += distance(a, next);
-                }
-                if new < old - GAIN {
-                    reverse_run(tour, tour_ends, i, j);
-                    improved = true;
-                }
+    let mut out = Vec::with_capacity(m);
+    let mut found: Vec<(f64, u32)> = Vec::new();
+    for (id, p) in points.iter().enumerate() {
+        let (cx, cy) = (index(p[0], x0) as isize, index(p[1], y0) as isize);
+        found.clear();
+        for ring in 0..=cells_per_side as isize {
+            // Every point outside the rings searched so far is at least this far.
+            let reach = (ring - 1).max(0) as f64 * cell;
+            if found.len() >= count && found[count - 1].0 < reach * reach {
+                break;
             }
-        }
-        if !improved {
-            return any;
-        }
-        any = true;
-    }
-}
-
-/// Or-opt: moves a run of 1 to 3 strokes to another place, either direction, first
-/// improvement. Returns whether it improved anything.
-fn or_opt(
-    tour: &mut Vec<(usize, bool)>,
-    tour_ends: &mut Vec<[Point2; 2]>,
-    fixed: usize,
-    origin: Point2,
-) -> bool {
-    let n = tour.len();
-    let gap = |from: Option<Point2>, to: Option<Point2>| match (from, to) {
-        (Some(a), Some(b)) if a[0].is_finite() => distance(a, b),
-        _ => 0.0,
-    };
-    let mut any = false;
-    let mut improved = true;
-    while improved {
-        improved = false;
-        'runs: for len in 1..=3usize.min(n.saturating_sub(fixed)) {
-            for i in fixed..=n - len {
-                let j = i + len - 1;
-                let prev = (i > 0 || origin[0].is_finite()).then(|| before(tour_ends, i, origin));
-                let next = (j + 1 < n).then(|| tour_ends[j + 1][0]);
-                let (a, b) = (tour_ends[i][0], tour_ends[j][1]);
-                let removed = gap(prev, Some(a)) + gap(Some(b), next) - gap(prev, next);
-                if removed <= GAIN {
-                    continue;
-                }
-                // Insert between positions p-1 and p of the tour without the run.
-                for p in fixed..=n {
-                    if p >= i && p <= j + 1 {
+            for gy in cy - ring..=cy + ring {
+                for gx in cx - ring..=cx + ring {
+                    let on_ring = (gy - cy).abs() == ring || (gx - cx).abs() == ring;
+                    let inside = (0..cells_per_side as isize).contains(&gx)
+                        && (0..cells_per_side as isize).contains(&gy);
+                    if !on_ring || !inside {
                         continue;
                     }
-                    let left = if p == 0 {
-                        origin[0].is_finite().then_some(origin)
-                    } else {
-                        Some(tour_ends[p - 1][1])
-                    };
-                    let right = (p < n).then(|| tour_ends[p][0]);
-                    let base = gap(left, right);
-                    for reversed in [false, true] {
-                        let (first, last) = if reversed { (b, a) } else { (a, b) };
-                        let added = gap(left, Some(first)) + gap(Some(last), right) - base;
-                        if added < removed - GAIN {
-                            let mut run: Vec<(usize, bool)> = tour.drain(i..=j).collect();
-                            let mut run_ends: Vec<[Point2; 2]> = tour_ends.drain(i..=j).collect();
-                            if reversed {
-                                run.reverse();
-                                run_ends.reverse();
-                                for (s, e) in run.iter_mut().zip(run_ends.iter_mut()) {
-                                    s.1 = !s.1;
-                                    e.swap(0, 1);
-                                }
-                            }
-                            let at = if p > j { p - len } else { p };
-                            tour.splice(at..at, run);
-                            tour_ends.splice(at..at, run_ends);
-                            improved = true;
-                            any = true;
-                            continue 'runs;
+                    for &other in &grid[gy as usize * cells_per_side + gx as usize] {
+                        if other as usize / 2 != id / 2 {
+                            found.push((squared_distance(*p, points[other as usize]), other));
                         }
                     }
                 }
             }
+            found.sort_by(|a, b| a.0.total_cmp(&b.0));
+        }
+        out.push(found.iter().take(count).map(|&(_, other)| other).collect());
+    }
+    out
+}
+
+/// An order being improved: `order[i]` is the stroke at position `i`, `at[i]` its entry and
+/// exit points, `position[k]` where stroke `k` is.
+struct Tour {
+    order: Vec<(usize, bool)>,
+    at: Vec<[Point2; 2]>,
+    position: Vec<usize>,
+    ends: Vec<[Point2; 2]>,
+    origin: Option<Point2>,
+    /// Positions before this one stay (1 for [`PenStart::FirstStroke`]).
+    fixed: usize,
+}
+
+fn gap(a: Option<Point2>, b: Option<Point2>) -> f64 {
+    match (a, b) {
+        (Some(a), Some(b)) => distance(a, b),
+        _ => 0.0,
+    }
+}
+
+impl Tour {
+    fn new(ends: &[[Point2; 2]], order: Vec<(usize, bool)>, start: PenStart) -> Tour {
+        let at = order.iter().map(|&s| [entry(ends, s), exit(ends, s)]).collect();
+        let mut position = vec![0; ends.len()];
+        for (i, &(k, _)) in order.iter().enumerate() {
+            position[k] = i;
+        }
+        Tour {
+            order,
+            at,
+            position,
+            ends: ends.to_vec(),
+            origin: match start {
+                PenStart::At(p) => Some(p),
+                _ => None,
+            },
+            fixed: usize::from(start == PenStart::FirstStroke),
         }
     }
-    any
+
+    fn len(&self) -> isize {
+        self.order.len() as isize
+    }
+
+    /// The exit of position `t`; for `t = -1` the pen's start, if given.
+    fn exit(&self, t: isize) -> Option<Point2> {
+        if t < 0 {
+            self.origin
+        } else {
+            Some(self.at[t as usize][1])
+        }
+    }
+
+    /// The entry of position `t`; none past the end.
+    fn entry(&self, t: isize) -> Option<Point2> {
+        (t < self.len()).then(|| self.at[t as usize][0])
+    }
+
+    /// Position of stroke end `id` and whether it is that position's entry.
+    fn locate(&self, id: u32) -> (isize, bool) {
+        let (k, side) = (id as usize / 2, id as usize % 2);
+        let p = self.position[k];
+        (p as isize, side == usize::from(self.order[p].1))
+    }
+
+    fn refresh_positions(&mut self, from: usize, to: usize) {
+        for i in from..=to {
+            self.position[self.order[i].0] = i;
+        }
+    }
+
+    fn flip(&mut self, from: usize, to: usize) {
+        self.order[from..=to].reverse();
+        self.at[from..=to].reverse();
+        for i in from..=to {
+            self.order[i].1 = !self.order[i].1;
+            self.at[i].swap(0, 1);
+        }
+        self.refresh_positions(from, to);
+    }
+
+    /// Gain of reversing positions `x + 1 ..= y`.
+    fn two_opt_gain(&self, x: isize, y: isize) -> f64 {
+        if x + 1 < self.fixed as isize || x >= y {
+            return f64::NEG_INFINITY;
+        }
+        let (bx, ax1, by, ay1) = (self.exit(x), self.entry(x + 1), self.exit(y), self.entry(y + 1));
+        gap(bx, ax1) + gap(by, ay1) - gap(bx, by) - gap(ax1, ay1)
+    }
+
+    /// One sweep of 2-opt moves towards candidate neighbours; whether any helped.
+    fn two_opt(&mut self, neighbours: &[Vec<u32>]) -> bool {
+        let n = self.len();
+        let mut any = false;
+        for i in 0..n {
+            // Exit side: the move joins this exit to another exit.
+            let old = gap(self.exit(i), self.entry(i + 1));
+            let id = self.end_id(i as usize, 1);
+            for &e in &neighbours[id] {
+                let b = self.exit(i).expect("a position's exit");
+                if distance(b, self.point(e)) >= old {
+                    break;
+                }
+                let (p, is_entry) = self.locate(e);
+                if !is_entry {
+                    let (x, y) = (i.min(p), i.max(p));
+                    if self.two_opt_gain(x, y) > GAIN {
+                        self.flip((x + 1) as usize, y as usize);
+                        any = true;
+                        break;
+                    }
+                }
+            }
+            // Entry side: the move joins this entry to another entry.
+            let old = gap(self.exit(i - 1), self.entry(i));
+            let id = self.end_id(i as usize, 0);
+            for &e in &neighbours[id] {
+                let a = self.entry(i).expect("a position's entry");
+                if self.exit(i - 1).is_some() && distance(a, self.point(e)) >= old {
+                    break;
+                }
+                let (p, is_entry) = self.locate(e);
+                if is_entry {
+                    let (x, y) = ((i.min(p)) - 1, i.max(p) - 1);
+                    if self.two_opt_gain(x, y) > GAIN {
+                        self.flip((x + 1) as usize, y as usize);
+                        any = true;
+                        break;
+                    }
+                }
+            }
+        }
+        // Reversals of a prefix when the pen starts at a given point: from the origin to an
+        // exit (the origin has no neighbour list; one sweep).
+        if self.origin.is_some() && self.fixed == 0 {
+            for y in 0..n {
+                if self.two_opt_gain(-1, y) > GAIN {
+                    self.flip(0, y as usize);
+                    any = true;
+                }
+            }
+        }
+        any
+    }
+
+    /// The stroke end id of position `i`'s entry (`which` 0) or exit (1).
+    fn end_id(&self, i: usize, which: usize) -> usize {
+        let (k, reversed) = self.order[i];
+        2 * k + (which ^ usize::from(reversed))
+    }
+
+    fn point(&self, id: u32) -> Point2 {
+        self.ends[id as usize / 2][id as usize % 2]
+    }
+
+    /// One sweep of Or-opt: runs of 1 to 3 strokes moved next to a candidate neighbour,
+    /// either direction; whether any helped.
+    fn or_opt(&mut self, neighbours: &[Vec<u32>]) -> bool {
+        let n = self.len();
+        let mut any = false;
+        for length in 1..=3isize {
+            let mut i = self.fixed as isize;
+            while i + length <= n {
+                let j = i + length - 1;
+                let (before, after) = (self.exit(i - 1), self.entry(j + 1));
+                let (a, b) = (self.at[i as usize][0], self.at[j as usize][1]);
+                let removed = gap(before, Some(a)) + gap(Some(b), after) - gap(before, after);
+                let mut best: Option<(f64, isize, bool)> = None;
+                if removed > GAIN {
+                    for (id, from_entry) in [
+                        (self.end_id(i as usize, 0), true),
+                        (self.end_id(j as usize, 1), false),
+                    ] {
+                        for &e in &neighbours[id] {
+                            let (p, is_entry) = self.locate(e);
+                            if (i..=j).contains(&p) {
+                                continue;
+                            }
+                            // Insert after position q; reversed when the run's entry meets an
+                            // entry or its exit meets an exit.
+                            let q = if is_entry { p - 1 } else { p };
+                            let reversed = from_entry == is_entry;
+                            if q + 1 < self.fixed as isize || (i - 1..=j).contains(&q) {
+                                continue;
+                            }
+                            let (first, last) = if reversed { (b, a) } else { (a, b) };
+                            let (left, right) = (self.exit(q), self.entry(q + 1));
+                            let added = gap(left, Some(first)) + gap(Some(last), right) - gap(left, right);
+                            let gain = removed - added;
+                            if gain > GAIN && best.is_none_or(|(g, _, _)| gain > g) {
+                                best = Some((gain, q, reversed));
+                            }
+                        }
+                    }
+                }
+                if let Some((_, q, reversed)) = best {
+                    self.move_run(i as usize, j as usize, q, reversed);
+                    any = true;
+                }
+                i += 1;
+            }
+        }
+        any
+    }
+
+    /// Moves positions `i..=j` to after position `q` (outside the run), reversed if asked.
+    fn move_run(&mut self, i: usize, j: usize, q: isize, reversed: bool) {
+        let length = j - i + 1;
+        let (from, to, run_start) = if q > j as isize {
+            let q = q as usize;
+            self.order[i..=q].rotate_left(length);
+            self.at[i..=q].rotate_left(length);
+            (i, q, q + 1 - length)
+        } else {
+            let first = (q + 1) as usize;
+            self.order[first..=j].rotate_right(length);
+            self.at[first..=j].rotate_right(length);
+            (first, j, first)
+        };
+        self.refresh_positions(from, to);
+        if reversed {
+            self.flip(run_start, run_start + length - 1);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -292,14 +482,15 @@ mod tests {
         for _ in 0..30 {
             let n = 6;
             let ends: Vec<[Point2; 2]> = (0..n).map(|_| [[next(), next()], [next(), next()]]).collect();
-            for start in [PenStart::FirstStroke, PenStart::At([0.5, 0.5])] {
+            for start in [PenStart::FirstStroke, PenStart::Free, PenStart::At([0.5, 0.5])] {
                 let tour = shortest(&ends, start);
                 assert!(is_permutation(&tour, n));
                 let found = pen_up_travel(&ends, &tour, start);
                 let best = brute_force(&ends, start);
                 let file: Vec<_> = (0..n).map(|k| (k, false)).collect();
                 assert!(found <= pen_up_travel(&ends, &file, start) + 1e-12);
-                assert!(found <= pen_up_travel(&ends, &greedy(&ends, start), start) + 1e-12);
+                let greedy_order = greedy(&ends, start, &neighbours(&ends, NEIGHBOURS));
+                assert!(found <= pen_up_travel(&ends, &greedy_order, start) + 1e-12);
                 assert!(found >= best - 1e-12);
                 optimal += usize::from(found <= best + 1e-12);
                 let fixed = usize::from(start == PenStart::FirstStroke);
@@ -322,7 +513,7 @@ mod tests {
                 }
             }
         }
-        assert!(optimal >= 40, "optimal in {optimal} of 60");
+        assert!(optimal >= 60, "optimal in {optimal} of 90");
     }
 
     fn brute_force(ends: &[[Point2; 2]], start: PenStart) -> f64 {
