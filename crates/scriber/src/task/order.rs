@@ -7,12 +7,18 @@
 //! only points here: their start and end.
 //!
 //! [`shortest`] builds an order by greedy nearest neighbour (the nearest free stroke end
-//! next, the stroke reversed if that end is its end), then improves it by 2-opt with
-//! reversal until no move shortens it: reversing a run of strokes `i..=j` (each stroke
-//! reversed too) changes only the two pen-up moves at its ends, so a move is tested in
-//! constant time; a run of one stroke is a plain reversal. Then Or-opt moves runs of up to
-//! three strokes elsewhere (either direction), and 2-opt runs again, until neither helps.
-//! The result is a local optimum of both neighbourhoods, never longer than the greedy order.
+//! next, the stroke reversed if that end is its end), then improves it by local search:
+//! - 2-opt with reversal: reversing a run of strokes `i..=j` (each stroke reversed too)
+//!   changes only the two pen-up moves at its ends, so a move is tested in constant time; a
+//!   run of one stroke is a plain reversal;
+//! - Or-opt: a run of up to 12 strokes moved elsewhere, either direction.
+//!
+//! Moves are first tried only towards each stroke end's 16 nearest other ends (a uniform
+//! grid finds them), which makes a sweep linear in the number of strokes; then 2-opt over
+//! every pair (as vpype's `--two-opt`, quadratic a sweep) alternates with Or-opt until
+//! neither helps. Every move shortens the order, so the result is never longer than the
+//! greedy one; it is a local optimum of 2-opt, not the optimum. About 0.1 s for 3000 random
+//! strokes (`benches/order.rs`); the comparison with vpype is in `scripts/order-compare/`.
 
 use super::drawing::Point2;
 
@@ -77,10 +83,18 @@ pub fn shortest(ends: &[[Point2; 2]], start: PenStart) -> Vec<(usize, bool)> {
     }
     let neighbours = neighbours(ends, NEIGHBOURS);
     let mut tour = Tour::new(ends, greedy(ends, start, &neighbours), start);
-    // Each round only shortens the tour; the cap guards against float ties cycling.
+    // Each round only shortens the tour; the caps guard against float ties cycling. First
+    // the fast candidate moves, then 2-opt over every pair (exact), with Or-opt between.
     for _ in 0..1000 {
         let improved_2opt = tour.two_opt(&neighbours);
         let improved_or = tour.or_opt(&neighbours);
+        if !improved_2opt && !improved_or {
+            break;
+        }
+    }
+    for _ in 0..1000 {
+        let improved_2opt = tour.two_opt_every_pair();
+        let improved_or = improved_2opt && tour.or_opt(&neighbours);
         if !improved_2opt && !improved_or {
             break;
         }
@@ -147,7 +161,10 @@ fn used_at(free: &[usize], slot: &[usize], k: usize) -> bool {
 }
 
 /// Candidate neighbours a stroke end: moves are only tried towards these.
-const NEIGHBOURS: usize = 10;
+const NEIGHBOURS: usize = 16;
+
+/// Longest run of strokes Or-opt moves (long enough to move a row of small shapes).
+const OR_OPT_RUN: isize = 12;
 
 /// Smallest gain that counts as an improvement, m (below it, float noise).
 const GAIN: f64 = 1e-12;
@@ -351,6 +368,29 @@ impl Tour {
         any
     }
 
+    /// One sweep of 2-opt over every pair of pen-up moves; whether any move helped.
+    fn two_opt_every_pair(&mut self) -> bool {
+        let n = self.len();
+        let mut any = false;
+        for x in self.fixed as isize - 1..n - 1 {
+            let (bx, ax1) = (self.exit(x), self.entry(x + 1));
+            let old_x = gap(bx, ax1);
+            let (mut best, mut best_y) = (GAIN, None);
+            for y in x + 1..n {
+                let (by, ay1) = (self.at[y as usize][1], self.entry(y + 1));
+                let gain = old_x + gap(Some(by), ay1) - gap(bx, Some(by)) - gap(ax1, ay1);
+                if gain > best {
+                    (best, best_y) = (gain, Some(y));
+                }
+            }
+            if let Some(y) = best_y {
+                self.flip((x + 1) as usize, y as usize);
+                any = true;
+            }
+        }
+        any
+    }
+
     /// The stroke end id of position `i`'s entry (`which` 0) or exit (1).
     fn end_id(&self, i: usize, which: usize) -> usize {
         let (k, reversed) = self.order[i];
@@ -366,7 +406,7 @@ impl Tour {
     fn or_opt(&mut self, neighbours: &[Vec<u32>]) -> bool {
         let n = self.len();
         let mut any = false;
-        for length in 1..=3isize {
+        for length in 1..=OR_OPT_RUN {
             let mut i = self.fixed as isize;
             while i + length <= n {
                 let j = i + length - 1;
