@@ -14,11 +14,12 @@
 //! - Or-opt: a run of up to 12 strokes moved elsewhere, either direction.
 //!
 //! Moves are first tried only towards each stroke end's 16 nearest other ends (a uniform
-//! grid finds them), which makes a sweep linear in the number of strokes; then 2-opt over
-//! every pair (as vpype's `--two-opt`, quadratic a sweep) alternates with Or-opt until
-//! neither helps. Every move shortens the order, so the result is never longer than the
-//! greedy one; it is a local optimum of 2-opt, not the optimum. About 0.1 s for 3000 random
-//! strokes (`benches/order.rs`); the comparison with vpype is in `scripts/order-compare/`.
+//! grid finds them), which makes a sweep linear in the number of strokes; then, for up to
+//! 2000 strokes, 2-opt over every pair (as vpype's `--two-opt`, quadratic a sweep)
+//! alternates with Or-opt until neither helps. Every move shortens the order, so the result
+//! is never longer than the greedy one; it is a local optimum, not the optimum. About 0.1 s
+//! for 3000 random strokes (`benches/order.rs`); the comparison with vpype is in
+//! `scripts/order-compare/`.
 
 use super::drawing::Point2;
 
@@ -84,7 +85,8 @@ pub fn shortest(ends: &[[Point2; 2]], start: PenStart) -> Vec<(usize, bool)> {
     let neighbours = neighbours(ends, NEIGHBOURS);
     let mut tour = Tour::new(ends, greedy(ends, start, &neighbours), start);
     // Each round only shortens the tour; the caps guard against float ties cycling. First
-    // the fast candidate moves, then 2-opt over every pair (exact), with Or-opt between.
+    // the fast candidate moves, then (up to a size where its quadratic sweeps stay quick)
+    // 2-opt over every pair, with Or-opt between.
     for _ in 0..1000 {
         let improved_2opt = tour.two_opt(&neighbours);
         let improved_or = tour.or_opt(&neighbours);
@@ -92,7 +94,8 @@ pub fn shortest(ends: &[[Point2; 2]], start: PenStart) -> Vec<(usize, bool)> {
             break;
         }
     }
-    for _ in 0..1000 {
+    let full_rounds = if ends.len() <= EVERY_PAIR_UP_TO { 1000 } else { 0 };
+    for _ in 0..full_rounds {
         let improved_2opt = tour.two_opt_every_pair();
         let improved_or = improved_2opt && tour.or_opt(&neighbours);
         if !improved_2opt && !improved_or {
@@ -162,6 +165,10 @@ fn used_at(free: &[usize], slot: &[usize], k: usize) -> bool {
 
 /// Candidate neighbours a stroke end: moves are only tried towards these.
 const NEIGHBOURS: usize = 16;
+
+/// Up to this many strokes, 2-opt also tries every pair (a sweep is quadratic: about 0.1 s
+/// at this size).
+const EVERY_PAIR_UP_TO: usize = 2000;
 
 /// Longest run of strokes Or-opt moves (long enough to move a row of small shapes).
 const OR_OPT_RUN: isize = 12;
