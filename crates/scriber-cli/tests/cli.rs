@@ -1152,7 +1152,10 @@ fn bad_scenario_files_fail_with_status_2_naming_file_and_field_and_write_nothing
             "bad/start-joints-count.toml",
             vec!["start.joints", "expected 6", "got 5"],
         ),
-        ("bad/disconnected-shapes.toml", vec!["drawing[1]"]),
+        (
+            "bad/unknown-order.toml",
+            vec!["drawing.order", "shortest", "random"],
+        ),
         ("bad/unknown-robot.toml", vec!["robot", "no-such-arm"]),
         ("bad/syntax-error.toml", vec!["line 2"]),
     ]
