@@ -381,11 +381,45 @@ impl Shape {
     /// # Errors
     /// As [`Shape::segments`]; for `svg` and `text`, what their readers report.
     pub fn strokes(&self, field: &str) -> Result<Vec<Vec<Segment>>> {
+        let unavailable = |kind: &str| Error::InvalidScenario {
+            field: field.to_string(),
+            problem: format!("{kind} shapes are not available in this build of scriber"),
+        };
         match self {
-            Shape::Svg { .. } | Shape::Text { .. } => Err(Error::InvalidScenario {
-                field: field.to_string(),
-                problem: "svg and text shapes are not available in this build of scriber".into(),
-            }),
+            Shape::Svg {
+                width,
+                height,
+                tolerance,
+                ..
+            } => {
+                match (width, height) {
+                    (Some(_), Some(_)) => {
+                        return Err(Error::InvalidScenario {
+                            field: field.to_string(),
+                            problem: "give width or height, not both (the SVG is scaled uniformly)".into(),
+                        })
+                    }
+                    (None, None) => {
+                        return Err(Error::InvalidScenario {
+                            field: field.to_string(),
+                            problem: "needs width or height, m".into(),
+                        })
+                    }
+                    (Some(size), None) => positive(format!("{field}.width"), *size, "the width")?,
+                    (None, Some(size)) => positive(format!("{field}.height"), *size, "the height")?,
+                }
+                positive(format!("{field}.tolerance"), *tolerance, "the tolerance")?;
+                // The SVG reader's polylines become strokes with `polyline_strokes`.
+                Err(unavailable("svg"))
+            }
+            Shape::Text {
+                height, tolerance, ..
+            } => {
+                positive(format!("{field}.height"), *height, "the height")?;
+                positive(format!("{field}.tolerance"), *tolerance, "the tolerance")?;
+                // The text reader's polylines become strokes with `polyline_strokes`.
+                Err(unavailable("text"))
+            }
             _ => Ok(vec![self.segments(field)?]),
         }
     }
@@ -951,6 +985,61 @@ mod tests {
         assert!((path.pen_up_travel() - 0.05).abs() < 1e-15);
         assert!((path.file_order_travel - 0.4).abs() < 1e-15);
         assert!(close(path.segments.last().unwrap().end(), [0.5, 0.0]));
+    }
+
+    /// `svg` and `text` shapes read with their defaults (centre the origin, 0.1 mm chord
+    /// tolerance).
+    #[test]
+    fn svg_and_text_shapes_parse_with_defaults() {
+        #[derive(Deserialize)]
+        struct File {
+            shapes: Vec<Shape>,
+        }
+        let text = "[[shapes]]\nshape = \"svg\"\nfile = \"logo.svg\"\nwidth = 0.1\n\
+                    [[shapes]]\nshape = \"text\"\ntext = \"HI\"\nheight = 0.04\n";
+        let file: File = toml::from_str(text).unwrap();
+        assert_eq!(
+            file.shapes[0],
+            Shape::Svg {
+                file: "logo.svg".into(),
+                width: Some(0.1),
+                height: None,
+                center: [0.0, 0.0],
+                tolerance: 1e-4
+            }
+        );
+        assert_eq!(
+            file.shapes[1],
+            Shape::Text {
+                text: "HI".into(),
+                height: 0.04,
+                center: [0.0, 0.0],
+                tolerance: 1e-4
+            }
+        );
+        let both = Shape::Svg {
+            file: "logo.svg".into(),
+            width: Some(0.1),
+            height: Some(0.1),
+            center: [0.0, 0.0],
+            tolerance: 1e-4,
+        };
+        let err = both.strokes("drawing[3]").unwrap_err().to_string();
+        assert!(err.contains("drawing[3]") && err.contains("not both"), "{err}");
+    }
+
+    /// Polylines (as SVG and text readers give them) become line strokes; repeated points
+    /// and empty polylines are dropped.
+    #[test]
+    fn polylines_become_line_strokes() {
+        let strokes = polyline_strokes(&[vec![[0.0, 0.0], [0.0, 0.0], [1.0, 0.0]], vec![[2.0, 2.0]], vec![]]);
+        assert_eq!(
+            strokes,
+            vec![vec![Segment::Line {
+                start: [0.0, 0.0],
+                end: [1.0, 0.0]
+            }]]
+        );
     }
 
     #[test]
