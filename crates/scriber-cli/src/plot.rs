@@ -1790,6 +1790,42 @@ mod tests {
     }
 
     #[test]
+    fn shape_figure_draws_pen_up_travel_and_numbers_strokes() {
+        let dir = tempfile::tempdir().unwrap();
+        let ideal = [
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [f64::NAN, f64::NAN],
+            [20.0, 5.0],
+            [30.0, 5.0],
+        ];
+        let travel = [[10.0, 0.0], [20.0, 5.0]];
+        let plot = ShapePlot {
+            title: "two strokes",
+            ideal: &ideal,
+            drawn: &ideal,
+            start: [0.0, 0.0],
+            travel: &travel,
+            stroke_starts: &[[0.0, 0.0], [20.0, 5.0]],
+        };
+        let svg = dir.path().join("shape.svg");
+        write_shape(&svg, &dir.path().join("shape.png"), &plot).unwrap();
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.contains("pen up"));
+        // The numbers in the stroke colour (SVG text on its own line).
+        let numbers: Vec<&str> = text
+            .split("<text")
+            .filter(|t| {
+                let tag = t.split('>').next().unwrap_or("").to_ascii_uppercase();
+                tag.contains("FILL=\"#E67814\"")
+            })
+            .filter_map(|t| t.split('>').nth(1))
+            .map(|t| t.split('<').next().unwrap_or("").trim())
+            .collect();
+        assert_eq!(numbers, ["1", "2"], "stroke numbers");
+    }
+
+    #[test]
     fn rejects_empty_input_and_names_the_path() {
         let dir = tempfile::tempdir().unwrap();
         let svg = dir.path().join("empty.svg");

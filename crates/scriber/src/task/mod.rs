@@ -1,8 +1,8 @@
 //! Drawing tasks: a pen on a robot's TCP traces a drawing on a wall while pressing on it.
 //!
 //! - [`Wall`], a plane with in-plane axes; drawings live in wall coordinates `(right, up)`, m.
-//! - [`drawing`], shapes (line, polyline, arc, circle, rectangle, polygon, the report's arch)
-//!   compiled into a path of [`drawing::Segment`]s.
+//! - [`drawing`], shapes (line, polyline, arc, circle, rectangle, polygon, the report's arch,
+//!   svg, text) compiled into strokes of [`drawing::Segment`]s joined by pen-up moves.
 //! - [`order`], stroke order: greedy nearest neighbour, 2-opt and Or-opt to shorten
 //!   pen-up travel.
 //! - [`timing`], how fast each segment is traced (the report's constant speed per segment,
