@@ -310,3 +310,24 @@ fn from_strokes_starts_with_a_pen_up_move_from_the_pen() {
     assert!((path.pen_up_travel() - 0.2).abs() < 1e-15);
     assert_eq!(path.segments[3].start(), [0.1, 0.0]);
 }
+
+/// `text` and `svg` shapes give one stroke a glyph stroke and a subpath: "HI" is 3 + 1
+/// strokes in the Hershey font, `examples/logo.svg` has 6 subpaths; the file is found
+/// relative to the scenario's folder, and the order is never longer than the file's.
+#[test]
+fn text_and_svg_shapes_give_their_strokes() {
+    let examples = FsPath::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let text = "[[drawing.shapes]]\nshape = \"text\"\ntext = \"HI\"\nheight = 0.04\n\
+                [[drawing.shapes]]\nshape = \"svg\"\nfile = \"logo.svg\"\nwidth = 0.1\ncenter = [0.15, 0.0]\n\
+                [timing]\nsegment_duration = 1.0\nsamples_per_segment = 20\n";
+    let s = Scenario::from_str(text, "shapes.toml", &examples, "shapes").unwrap();
+    let path = &s.task.path;
+    assert_eq!(path.stroke_count(), 10);
+    assert!(path.pen_up_travel() <= path.file_order_travel + 1e-12);
+    // A missing SVG names the shape and the file.
+    let missing = text.replace("logo.svg", "no-such.svg");
+    let err = Scenario::from_str(&missing, "shapes.toml", &examples, "shapes")
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("drawing[1]") && err.contains("no-such.svg"), "{err}");
+}

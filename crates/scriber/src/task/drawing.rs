@@ -9,6 +9,8 @@
 //! order and direction of the strokes.
 
 use super::order::{self, Order, PenStart};
+use super::svg::{svg_strokes, SvgOptions};
+use super::text::{text_strokes, TextOptions};
 use crate::error::{Error, Result};
 use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -381,16 +383,13 @@ impl Shape {
     /// # Errors
     /// As [`Shape::segments`]; for `svg` and `text`, what their readers report.
     pub fn strokes(&self, field: &str) -> Result<Vec<Vec<Segment>>> {
-        let unavailable = |kind: &str| Error::InvalidScenario {
-            field: field.to_string(),
-            problem: format!("{kind} shapes are not available in this build of scriber"),
-        };
         match self {
             Shape::Svg {
+                file,
                 width,
                 height,
+                center,
                 tolerance,
-                ..
             } => {
                 match (width, height) {
                     (Some(_), Some(_)) => {
@@ -409,16 +408,36 @@ impl Shape {
                     (None, Some(size)) => positive(format!("{field}.height"), *size, "the height")?,
                 }
                 positive(format!("{field}.tolerance"), *tolerance, "the tolerance")?;
-                // The SVG reader's polylines become strokes with `polyline_strokes`.
-                Err(unavailable("svg"))
+                let options = SvgOptions {
+                    width: *width,
+                    height: *height,
+                    center: *center,
+                    tolerance: *tolerance,
+                };
+                let polylines = svg_strokes(file, &options).map_err(|e| Error::InvalidScenario {
+                    field: field.to_string(),
+                    problem: e.to_string(),
+                })?;
+                Ok(polyline_strokes(&polylines))
             }
             Shape::Text {
-                height, tolerance, ..
+                text,
+                height,
+                center,
+                tolerance,
             } => {
                 positive(format!("{field}.height"), *height, "the height")?;
                 positive(format!("{field}.tolerance"), *tolerance, "the tolerance")?;
-                // The text reader's polylines become strokes with `polyline_strokes`.
-                Err(unavailable("text"))
+                let options = TextOptions {
+                    height: *height,
+                    center: *center,
+                    tolerance: *tolerance,
+                };
+                let polylines = text_strokes(text, &options).map_err(|e| Error::InvalidScenario {
+                    field: field.to_string(),
+                    problem: e.to_string(),
+                })?;
+                Ok(polyline_strokes(&polylines))
             }
             _ => Ok(vec![self.segments(field)?]),
         }
