@@ -19,11 +19,8 @@ pub const TORQUE_BUCKETS: usize = 1000;
 pub const REPLAY_SAMPLES: usize = 2000;
 
 /// Whether the pen touches the wall at `sample`.
-///
-/// Every sample of today's drawings is drawn with the pen down; when samples carry a
-/// pen-up flag (drawings of several strokes), this is the one place to read it.
-fn pen_down(_sample: &Sample) -> bool {
-    true
+fn pen_down(sample: &Sample) -> bool {
+    sample.pen_down
 }
 
 /// Min/max buckets of the four torque series of every joint.
@@ -268,7 +265,7 @@ impl ReportRecorder {
                     .map(|(key, value)| (key.to_string(), value.to_string()))
                     .collect(),
             ),
-            strokes: None,
+            strokes: Some(summary.strokes),
             torques: TorqueSeries {
                 time: self.torques.time.iter().map(|&t| round_sig(t)).collect(),
                 segment_starts: task.schedule.segments.iter().map(|s| s.start_time).collect(),

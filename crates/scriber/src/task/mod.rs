@@ -1,8 +1,10 @@
 //! Drawing tasks: a pen on a robot's TCP traces a drawing on a wall while pressing on it.
 //!
 //! - [`Wall`], a plane with in-plane axes; drawings live in wall coordinates `(right, up)`, m.
-//! - [`drawing`], shapes (line, polyline, arc, circle, rectangle, polygon, the report's arch)
-//!   compiled into a path of [`drawing::Segment`]s.
+//! - [`drawing`], shapes (line, polyline, arc, circle, rectangle, polygon, the report's arch,
+//!   svg, text) compiled into strokes of [`drawing::Segment`]s joined by pen-up moves.
+//! - [`order`], stroke order: greedy nearest neighbour, 2-opt and Or-opt to shorten
+//!   pen-up travel.
 //! - [`timing`], how fast each segment is traced (the report's constant speed per segment,
 //!   or a trapezoidal speed profile), and where the samples fall.
 //! - [`ik`], numeric inverse kinematics for the start pose.
@@ -23,6 +25,7 @@
 pub mod clearance;
 pub mod drawing;
 pub mod ik;
+pub mod order;
 pub mod reach;
 pub mod redundancy;
 pub mod report_replica;

@@ -10,7 +10,7 @@
 //! farther from the centre than the radius is out of reach by at least the difference; a
 //! point inside may still be unreachable (this test only proves the negative).
 
-use super::drawing::{Path, Point2};
+use super::drawing::{Path, Point2, Segment};
 use super::Wall;
 use crate::error::{Error, Result};
 use crate::math::Vec3;
@@ -71,7 +71,7 @@ impl ReachSphere {
 pub struct OutOfReach {
     /// The point, wall coordinates `(right, up)`, m.
     pub point: Point2,
-    /// 1-based stroke (a path is one stroke today).
+    /// 1-based stroke.
     pub stroke: usize,
     /// 1-based segment of the path.
     pub segment: usize,
@@ -81,15 +81,53 @@ pub struct OutOfReach {
     pub reach: f64,
 }
 
-/// The point of `path` on `wall` farthest beyond `model`'s reach sphere, if any.
+/// The point of `path` on `wall` farthest beyond `model`'s reach sphere, if any; strokes
+/// are numbered in drawing order (pen-up moves, which leave the wall, are not checked).
 pub fn farthest_out_of_reach(model: &Model, wall: &Wall, path: &Path) -> Option<OutOfReach> {
+    let mut stroke = 1;
+    let mut drawn_before = false;
+    let numbered = path.segments.iter().enumerate().filter_map(|(k, segment)| {
+        if matches!(segment, Segment::PenUp { .. }) {
+            if drawn_before {
+                stroke += 1;
+                drawn_before = false;
+            }
+            return None;
+        }
+        drawn_before = true;
+        Some((stroke, k + 1, segment))
+    });
+    farthest_of(model, wall, numbered.collect::<Vec<_>>().into_iter())
+}
+
+/// As [`farthest_out_of_reach`] for strokes not yet joined into a path, numbered in the
+/// file's order, segments counted within each stroke.
+pub fn farthest_out_of_reach_of_strokes(
+    model: &Model,
+    wall: &Wall,
+    strokes: &[Vec<Segment>],
+) -> Option<OutOfReach> {
+    let numbered = strokes.iter().enumerate().flat_map(|(i, stroke)| {
+        stroke
+            .iter()
+            .enumerate()
+            .map(move |(k, segment)| (i + 1, k + 1, segment))
+    });
+    farthest_of(model, wall, numbered)
+}
+
+fn farthest_of<'a>(
+    model: &Model,
+    wall: &Wall,
+    segments: impl Iterator<Item = (usize, usize, &'a Segment)>,
+) -> Option<OutOfReach> {
     let sphere = ReachSphere::of(model);
     let reach = sphere.radius?;
     let mut worst: Option<OutOfReach> = None;
-    for (k, segment) in path.segments.iter().enumerate() {
+    for (stroke, segment_number, segment) in segments {
         let n = match segment {
-            super::drawing::Segment::Line { .. } => 1,
-            super::drawing::Segment::Arc { .. } => POINTS_PER_ARC,
+            Segment::Arc { .. } => POINTS_PER_ARC,
+            Segment::Line { .. } | Segment::PenUp { .. } => 1,
         };
         for j in 0..=n {
             let point = segment.at(segment.length() * j as f64 / n as f64).position;
@@ -97,8 +135,8 @@ pub fn farthest_out_of_reach(model: &Model, wall: &Wall, path: &Path) -> Option<
             if beyond > 0.0 && worst.is_none_or(|w| beyond > w.beyond) {
                 worst = Some(OutOfReach {
                     point,
-                    stroke: 1,
-                    segment: k + 1,
+                    stroke,
+                    segment: segment_number,
                     beyond,
                     reach,
                 });
@@ -108,22 +146,44 @@ pub fn farthest_out_of_reach(model: &Model, wall: &Wall, path: &Path) -> Option<
     worst
 }
 
-/// Fails when part of the drawing is certainly out of reach, naming the stroke, the segment,
-/// the point and how far out it is.
+/// Fails when part of the drawing is certainly out of reach, naming the stroke (in drawing
+/// order), the segment, the point and how far out it is.
 ///
 /// # Errors
 /// [`Error::InvalidScenario`] for `drawing`.
 pub fn check_reach(model: &Model, wall: &Wall, path: &Path) -> Result<()> {
-    match farthest_out_of_reach(model, wall, path) {
+    out_of_reach_error(
+        model,
+        farthest_out_of_reach(model, wall, path),
+        "in drawing order",
+    )
+}
+
+/// As [`check_reach`] for strokes not yet joined into a path (strokes numbered in the
+/// file's order, segments within each stroke): the check before the inverse kinematics of
+/// the start pose.
+///
+/// # Errors
+/// [`Error::InvalidScenario`] for `drawing`.
+pub fn check_reach_of_strokes(model: &Model, wall: &Wall, strokes: &[Vec<Segment>]) -> Result<()> {
+    out_of_reach_error(
+        model,
+        farthest_out_of_reach_of_strokes(model, wall, strokes),
+        "in file order",
+    )
+}
+
+fn out_of_reach_error(model: &Model, out: Option<OutOfReach>, order: &str) -> Result<()> {
+    match out {
         None => Ok(()),
         Some(out) => {
             let sphere = ReachSphere::of(model);
             Err(Error::InvalidScenario {
                 field: "drawing".into(),
                 problem: format!(
-                    "out of reach: stroke {}, segment {}, point ({:.4}, {:.4}) m on the wall is at least {:.1} mm \
-                     beyond what {} can reach ({:.4} m from ({:.4}, {:.4}, {:.4}) m): move the wall or the drawing \
-                     closer, or make it smaller",
+                    "out of reach: stroke {} ({order}), segment {}, point ({:.4}, {:.4}) m on the wall is at least \
+                     {:.1} mm beyond what {} can reach ({:.4} m from ({:.4}, {:.4}, {:.4}) m): move the wall or the \
+                     drawing closer, or make it smaller",
                     out.stroke,
                     out.segment,
                     out.point[0],
