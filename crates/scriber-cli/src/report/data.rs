@@ -136,6 +136,8 @@ pub struct JointCurves {
 pub struct WallPath {
     /// The ideal path.
     pub ideal_mm: Vec<[f64; 2]>,
+    /// The ideal path's strokes (pen down), one polyline a stroke, in tracing order.
+    pub ideal_strokes_mm: Vec<Vec<[f64; 2]>>,
     /// Where the pen was, one point a display sample.
     pub drawn_mm: Vec<[f64; 2]>,
 }

@@ -222,6 +222,17 @@ impl ReportRecorder {
             .iter()
             .map(|p| [round_m(p[0] * 1e3), round_m(p[1] * 1e3)])
             .collect();
+        let ideal_strokes_mm: Vec<Vec<[f64; 2]>> = task
+            .path
+            .stroke_polylines(96)
+            .iter()
+            .map(|stroke| {
+                stroke
+                    .iter()
+                    .map(|p| [round_m(p[0] * 1e3), round_m(p[1] * 1e3)])
+                    .collect()
+            })
+            .collect();
         let rated = task.model.rated_torques();
         let parts = &self.torques.series;
         let rounded = |v: &Vec<f64>| v.iter().map(|&x| round_sig(x)).collect::<Vec<_>>();
@@ -274,6 +285,7 @@ impl ReportRecorder {
             },
             wall_path: WallPath {
                 ideal_mm: ideal_mm.clone(),
+                ideal_strokes_mm,
                 drawn_mm: self.drawn_mm,
             },
             replay: Replay {
