@@ -4,6 +4,7 @@
 //! `[force; moment]`) inside the algorithms, so no 6-vector type is needed here.
 
 mod inertia;
+mod sincos;
 mod transform;
 
 pub use inertia::Inertial;
