@@ -52,6 +52,7 @@
 
 pub mod algorithm;
 mod error;
+pub mod io;
 pub mod math;
 pub mod model;
 pub mod spatial;

@@ -83,14 +83,22 @@ pub fn resolve_with(name: &str, tip: Option<&str>, base: &Path) -> Result<Model>
         return load(name);
     }
     let path = base.join(name);
-    if path.is_file() {
+    // Anything that exists goes to the reader, which refuses directories and devices.
+    if path.exists() {
         let source_name = path.display().to_string();
-        let text = std::fs::read_to_string(&path).map_err(|e| Error::Parse {
-            source_name: source_name.clone(),
-            message: format!("cannot read the robot file: {e}"),
-        })?;
+        // Read to the larger URDF bound; a TOML robot file is held to its own below.
+        let text = crate::io::read_text_file(&path, "robot file", crate::io::MAX_URDF_BYTES)?;
         if urdf::looks_like_urdf(&text) {
             return urdf::model_from_str(&text, &source_name, tip);
+        }
+        if text.len() as u64 > crate::io::MAX_ROBOT_FILE_BYTES {
+            return Err(Error::Parse {
+                source_name,
+                message: format!(
+                    "cannot read the robot file: the file is larger than the limit for robot files, {}",
+                    crate::io::describe_size(crate::io::MAX_ROBOT_FILE_BYTES)
+                ),
+            });
         }
         no_tip()?;
         return robot_file::model_from_str(&text, &source_name);

@@ -65,10 +65,7 @@ pub fn model_from_str(text: &str, source_name: &str) -> Result<Model> {
 /// [`Error::Parse`] naming the path when it cannot be read, parsed or validated.
 pub fn load(path: &Path) -> Result<Model> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Parse {
-        source_name: name.clone(),
-        message: format!("cannot read the robot file: {e}"),
-    })?;
+    let text = crate::io::read_text_file(path, "robot file", crate::io::MAX_ROBOT_FILE_BYTES)?;
     model_from_str(&text, &name)
 }
 

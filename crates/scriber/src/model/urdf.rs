@@ -50,10 +50,7 @@ use std::path::Path;
 /// model (see the module docs).
 pub fn load(path: &Path, tip: Option<&str>) -> Result<Model> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Parse {
-        source_name: name.clone(),
-        message: format!("cannot read the URDF file: {e}"),
-    })?;
+    let text = crate::io::read_text_file(path, "URDF file", crate::io::MAX_URDF_BYTES)?;
     model_from_str(&text, &name, tip)
 }
 

@@ -308,10 +308,7 @@ impl Scenario {
     /// [`Error::Parse`] naming the file, with the field and what was expected.
     pub fn load(path: &FsPath) -> Result<Scenario> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| Error::Parse {
-            source_name: name.clone(),
-            message: format!("cannot read the scenario: {e}"),
-        })?;
+        let text = crate::io::read_text_file(path, "scenario", crate::io::MAX_SCENARIO_BYTES)?;
         let base = path.parent().unwrap_or(FsPath::new("."));
         let default_name = path
             .file_stem()
@@ -342,7 +339,7 @@ impl Scenario {
 
 fn load_robot(name: &str, tip: Option<&str>, base: &FsPath) -> Result<Model> {
     let path = base.join(name);
-    if catalog::source(name).is_none() && !path.is_file() {
+    if catalog::source(name).is_none() && !path.exists() {
         return Err(invalid(
             "robot",
             format!(

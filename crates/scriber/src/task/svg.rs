@@ -100,7 +100,7 @@ impl Default for SvgOptions {
 /// docs for the conventions). Errors name the file and what is wrong with it.
 pub fn svg_strokes(path: &Path, options: &SvgOptions) -> Result<Vec<Polyline>> {
     let source_name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| parse_error(&source_name, format!("cannot read: {e}")))?;
+    let bytes = crate::io::read_file_bytes(path, "SVG file", crate::io::MAX_SVG_BYTES)?;
     let text = std::str::from_utf8(&bytes).map_err(|_| {
         let hint = if bytes.starts_with(&[0x1f, 0x8b]) {
             " (it is gzip-compressed, an .svgz: decompress it first)"
