@@ -18,7 +18,9 @@
 //!
 //! A wrong scale, centre, flip, transform or a missing curve is off by millimetres or more.
 
-use scriber::task::svg::{svg_strokes, svg_strokes_from_str, Polyline, SvgOptions, MAX_POINTS};
+use scriber::task::svg::{
+    svg_strokes, svg_strokes_from_str, Polyline, SvgOptions, MAX_ARC_CUBICS, MAX_POINTS,
+};
 use scriber::Error;
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -502,4 +504,75 @@ fn files_are_read_and_errors_name_them() {
         .to_string();
     std::fs::remove_file(&binary).unwrap();
     assert!(message.contains("gzip-compressed"), "{message}");
+}
+
+/// Arcs whose radius is far beyond the drawing would make the SVG parser build billions of
+/// cubics (found by fuzzing: an endpoint at 6.7e61 took all memory), in a time that grows
+/// with the square of one arc's count (1e33 took a minute). They are refused before parsing,
+/// naming the element; sane arcs still draw.
+#[test]
+fn arcs_that_would_make_unbounded_work_are_refused_first() {
+    let options = width(0.2, [0.0, 0.0]);
+    let one_arc = format!("the limit of {MAX_ARC_CUBICS} an arc");
+    let all = format!("the limit of {MAX_POINTS} for the whole drawing");
+    // 400 circles of radius 1e6 (counted as 32 cubics each, at most 96 user units a unit):
+    // far below both limits. 40,000 of them pass the total before anything is parsed.
+    let circles = |n: usize| -> String {
+        (0..n)
+            .map(|i| format!(r#"<circle cx="{i}" cy="0" r="1e6"/>"#))
+            .collect()
+    };
+    let (many, too_many) = (circles(400), circles(40_000));
+    for (body, element, limit) in [
+        // A far endpoint: the radius grows to half the chord.
+        (
+            r#"<path d="M 60 44 a 10 6 30 1 0 6e61 6"/>"#.to_string(),
+            "<path> at line 1",
+            &one_arc,
+        ),
+        // A thin ellipse across a long chord: the SVG rules scale both radii until it fits,
+        // so the large radius grows by their ratio.
+        (
+            r#"<path d="M 0 0 A 1e-4 1 0 0 1 1e20 0"/>"#.to_string(),
+            "<path> at line 1",
+            &one_arc,
+        ),
+        (
+            r#"<circle cx="0" cy="0" r="1e30"/>"#.to_string(),
+            "<circle> at line 1",
+            &one_arc,
+        ),
+        (
+            r#"<rect width="1e30" height="10" rx="1e35"/>"#.to_string(),
+            "<rect> at line 1",
+            &one_arc,
+        ),
+        (too_many, "<circle> at line 1", &all),
+    ] {
+        let start = std::time::Instant::now();
+        let message = svg_strokes_from_str(&svg(&body), "huge.svg", &options)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            start.elapsed().as_secs_f64() < 2.0,
+            "took {:?}: {message}",
+            start.elapsed()
+        );
+        assert!(message.starts_with("huge.svg: "), "{message}");
+        assert!(message.contains(element), "{message}");
+        assert!(message.contains(limit.as_str()), "{message}");
+    }
+    // The committed fuzzing find itself.
+    let found = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fuzz/regressions/svg/oom-huge-arc-endpoint.svg");
+    let text = std::fs::read_to_string(&found).unwrap();
+    let message = svg_strokes_from_str(&text, "found.svg", &options)
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("<path> at line 18"), "{message}");
+    // Sane arcs are untouched, and so is a rectangle's huge corner radius that usvg clamps.
+    let ok = svg(&format!(
+        r#"<path d="M 0 0 A 5 3 0 1 0 10 0 a 1 1 0 0 1 2 2"/><circle r="4"/><rect width="9" height="9" rx="1e30"/>{many}"#
+    ));
+    assert!(!strokes(&ok, &options).is_empty());
 }
