@@ -728,3 +728,20 @@ fn scenario_robot_tip_and_tool_keys_build_the_tooled_urdf_model() {
         "{err}"
     );
 }
+
+/// Ill-formed XML that made urdf-rs's XML reader panic (found by fuzzing: an element with an
+/// unbound namespace prefix) is an error naming the file, with line and column.
+#[test]
+fn ill_formed_xml_is_an_error_not_a_panic() {
+    let message = refusal(r#"<robot name="r"><x:link name="a"/></robot>"#, None);
+    assert!(message.contains("not well-formed XML"), "{message}");
+    assert!(message.contains("1:18"), "{message}");
+    let found = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fuzz/regressions/urdf/panic-unbound-namespace-prefix.urdf");
+    let bytes = std::fs::read(&found).unwrap();
+    let text = String::from_utf8_lossy(&bytes);
+    let message = urdf::model_from_str(&text, "found.urdf", None)
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("found.urdf: not a valid URDF file"), "{message}");
+}

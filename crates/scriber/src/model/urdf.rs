@@ -59,6 +59,18 @@ pub fn load(path: &Path, tip: Option<&str>) -> Result<Model> {
 /// # Errors
 /// As [`load`].
 pub fn model_from_str(text: &str, source_name: &str, tip: Option<&str>) -> Result<Model> {
+    // urdf-rs's XML reader panics on some ill-formed XML (an unbound namespace prefix, found
+    // by fuzzing): a strict XML parser checks the text first, and names line and column.
+    let xml_options = usvg::roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    if let Err(e) = usvg::roxmltree::Document::parse_with_options(text, xml_options) {
+        return Err(Error::Parse {
+            source_name: source_name.to_string(),
+            message: format!("not a valid URDF file: not well-formed XML: {e}"),
+        });
+    }
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Parse {
         source_name: source_name.to_string(),
         message: format!("not a valid URDF file: {e}"),
