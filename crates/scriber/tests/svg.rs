@@ -562,14 +562,29 @@ fn arcs_that_would_make_unbounded_work_are_refused_first() {
         assert!(message.contains(element), "{message}");
         assert!(message.contains(limit.as_str()), "{message}");
     }
-    // The committed fuzzing find itself.
-    let found = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fuzz/regressions/svg/oom-huge-arc-endpoint.svg");
-    let text = std::fs::read_to_string(&found).unwrap();
-    let message = svg_strokes_from_str(&text, "found.svg", &options)
-        .unwrap_err()
-        .to_string();
-    assert!(message.contains("<path> at line 18"), "{message}");
+    // The committed fuzzing finds: each is now an error, at once.
+    let found = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/regressions/svg");
+    let mut files = 0;
+    for entry in std::fs::read_dir(&found).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let start = std::time::Instant::now();
+        let message = svg_strokes_from_str(&text, "found.svg", &options)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            start.elapsed().as_secs_f64() < 2.0,
+            "{}: {message}",
+            path.display()
+        );
+        assert!(
+            message.contains("<path> at line"),
+            "{}: {message}",
+            path.display()
+        );
+        files += 1;
+    }
+    assert!(files >= 3);
     // Sane arcs are untouched, and so is a rectangle's huge corner radius that usvg clamps.
     let ok = svg(&format!(
         r#"<path d="M 0 0 A 5 3 0 1 0 10 0 a 1 1 0 0 1 2 2"/><circle r="4"/><rect width="9" height="9" rx="1e30"/>{many}"#
