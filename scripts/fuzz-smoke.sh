@@ -20,6 +20,12 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 export RUSTC_BOOTSTRAP=1
 
+# libfuzzer-sys compiles libFuzzer (C++) with the cc crate.
+if ! command -v "${CXX:-c++}" >/dev/null 2>&1; then
+    echo "fuzz-smoke: no C++ compiler (${CXX:-c++}) for libFuzzer: install g++ or clang, or set CXX" >&2
+    exit 2
+fi
+
 if ! cargo fuzz --version >/dev/null 2>&1; then
     echo "== installing cargo-fuzz (about a minute and a half on two cores)"
     cargo install cargo-fuzz --locked
