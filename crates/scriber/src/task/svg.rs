@@ -282,9 +282,10 @@ fn check_arc_work(document: &usvg::roxmltree::Document) -> Result<(), String> {
             _ => (0.0, 0.0),
         };
         total += count;
-        let problem = if !(largest <= MAX_ARC_CUBICS as f64) {
+        // Never NaN (`parser_arc_cubics` maps it to 0), so `>` also catches infinities.
+        let problem = if largest > MAX_ARC_CUBICS as f64 {
             format!("one of its arcs would make about {largest:.3e} curve pieces, more than the limit of {MAX_ARC_CUBICS} an arc")
-        } else if !(total <= MAX_POINTS as f64) {
+        } else if total > MAX_POINTS as f64 {
             format!("its arcs would make about {count:.3e} curve pieces, more than the limit of {MAX_POINTS} for the whole drawing")
         } else {
             continue;
