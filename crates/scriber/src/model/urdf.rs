@@ -50,10 +50,7 @@ use std::path::Path;
 /// model (see the module docs).
 pub fn load(path: &Path, tip: Option<&str>) -> Result<Model> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| Error::Parse {
-        source_name: name.clone(),
-        message: format!("cannot read the URDF file: {e}"),
-    })?;
+    let text = crate::io::read_text_file(path, "URDF file", crate::io::MAX_URDF_BYTES)?;
     model_from_str(&text, &name, tip)
 }
 
@@ -62,6 +59,18 @@ pub fn load(path: &Path, tip: Option<&str>) -> Result<Model> {
 /// # Errors
 /// As [`load`].
 pub fn model_from_str(text: &str, source_name: &str, tip: Option<&str>) -> Result<Model> {
+    // urdf-rs's XML reader panics on some ill-formed XML (an unbound namespace prefix, found
+    // by fuzzing): a strict XML parser checks the text first, and names line and column.
+    let xml_options = usvg::roxmltree::ParsingOptions {
+        allow_dtd: true,
+        ..Default::default()
+    };
+    if let Err(e) = usvg::roxmltree::Document::parse_with_options(text, xml_options) {
+        return Err(Error::Parse {
+            source_name: source_name.to_string(),
+            message: format!("not a valid URDF file: not well-formed XML: {e}"),
+        });
+    }
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::Parse {
         source_name: source_name.to_string(),
         message: format!("not a valid URDF file: {e}"),
