@@ -6,9 +6,10 @@ use crate::plot;
 use anyhow::{Context, Result};
 use scriber::task::redundancy::{joint_limit_margins, worst_joint_limit_margin};
 use scriber::task::scenario::Scenario;
-use scriber::task::simulate::{simulate, Dynamics, Integrator, Sample, Task};
+use scriber::task::simulate::{simulate, Dynamics, Sample, Task};
 use scriber::task::summary::{JointStats, Summary, When};
 use scriber::task::verdict::Verdict;
+use scriber::task::warning::Warning;
 use scriber::JointKind;
 use serde_json::{json, Value};
 use std::io::Write;
@@ -198,14 +199,6 @@ fn stats_json(stats: &JointStats) -> Value {
     })
 }
 
-fn integrator_name(integrator: &Integrator) -> &'static str {
-    match integrator {
-        Integrator::Euler => "euler",
-        Integrator::ClosedLoop { .. } => "closed-loop",
-        Integrator::Rk4 => "rk4",
-    }
-}
-
 fn when_json(at: &When) -> Value {
     json!({ "time_s": at.time, "segment": at.segment, "stroke": at.stroke })
 }
@@ -297,8 +290,8 @@ fn summary_json(scenario: &Scenario, summary: &Summary, seconds: f64) -> Value {
         "robot": summary.robot,
         "samples": summary.samples,
         "duration_s": summary.duration,
-        "solver": integrator_name(&task.integrator),
-        "dynamics": if task.dynamics == Dynamics::Full { "full" } else { "quasi-static" },
+        "solver": task.integrator,
+        "dynamics": task.dynamics,
         "contact": { "force_n": task.contact.force, "friction": task.contact.friction },
         "start_joints": task.start,
         "torque": stats_json(&summary.torque),
@@ -339,7 +332,10 @@ fn summary_json(scenario: &Scenario, summary: &Summary, seconds: f64) -> Value {
             "value": v.value, "limit": v.limit, "samples": v.samples, "worst": v.worst,
             "stroke": v.stroke,
         })).collect::<Vec<_>>(),
-        "warnings": summary.warnings,
+        "warnings": summary.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
+        // Typed, each once: broken limits are detailed under `violations` already.
+        "warnings_typed": summary.warnings.iter()
+            .filter(|w| !matches!(w, Warning::Violation(_))).collect::<Vec<_>>(),
         "notes": scenario.notes,
         "compute_seconds": seconds,
     })
@@ -353,7 +349,7 @@ fn print_summary(scenario: &Scenario, summary: &Summary) {
         summary.robot,
         summary.samples,
         summary.duration,
-        integrator_name(&task.integrator),
+        task.integrator.name(),
         if task.dynamics == Dynamics::Full {
             "full-dynamics"
         } else {

@@ -1922,6 +1922,17 @@ fn a_report_lists_each_broken_limit_once_and_keeps_the_other_warnings() {
             v["text"]
         );
     }
+    // summary.json's typed warnings list each once too, with their kind, in the same order
+    // as the page's.
+    let typed = key(&summary, "warnings_typed").as_array().expect("a list");
+    assert_eq!(typed.len(), warnings.len());
+    for w in typed {
+        let kind = w["kind"].as_str().expect("a kind");
+        assert!(
+            ["singular", "acceleration_spike", "open_shape"].contains(&kind),
+            "{kind}"
+        );
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

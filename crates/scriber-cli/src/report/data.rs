@@ -6,6 +6,7 @@
 use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{Dynamics, Integrator};
 use scriber::task::summary::{JointStats, Summary};
+use scriber::task::warning::Warning;
 use serde::Serialize;
 
 /// Everything the report page shows. Serialised to JSON and embedded in the page.
@@ -370,12 +371,12 @@ pub fn summary_table(scenario: &Scenario, summary: &Summary) -> SummaryTable {
             text: v.describe(),
         })
         .collect();
-    // The summary's warnings repeat every violation in words; the page lists each once.
+    // The summary's warnings repeat every violation; the page lists each once.
     let warnings = summary
         .warnings
         .iter()
-        .filter(|w| !violations.iter().any(|v| &v.text == *w))
-        .cloned()
+        .filter(|w| !matches!(w, Warning::Violation(_)))
+        .map(ToString::to_string)
         .collect();
     SummaryTable {
         samples: summary.samples,

@@ -14,6 +14,8 @@
 //!   torques with the wall's reaction (quasi-static or full dynamics), streamed sample by
 //!   sample.
 //! - [`summary`], statistics of a run (the report's max/min/mean and more) and violations.
+//! - [`warning`], the typed warnings of a run (singular Jacobian, acceleration spikes,
+//!   broken limits, an open shape).
 //! - [`verdict`], what a person acts on: feasible or not, the limiting joint, the first
 //!   violation of each kind, the force headroom; [`clearance`], the links' capsules against
 //!   the wall; [`reach`], the early out-of-reach check.
@@ -37,5 +39,6 @@ pub mod text;
 pub mod timing;
 pub mod verdict;
 mod wall;
+pub mod warning;
 
 pub use wall::Wall;

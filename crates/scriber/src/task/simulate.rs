@@ -38,6 +38,7 @@ use super::ik::{orientation_error, DampedSolve, SolveScratch};
 use super::redundancy::NullSpace;
 use super::summary::{LinkClearance, Peak, Summary, ViolationKind, When};
 use super::timing::{PathState, Schedule};
+use super::warning::Warning;
 use super::Wall;
 use crate::algorithm::{self, gravity_from_kinematics, jacobian_from_kinematics, joint_placements};
 use crate::error::{Error, Result};
@@ -62,13 +63,42 @@ pub enum Integrator {
     Rk4,
 }
 
-/// Which torque model is used.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+impl Integrator {
+    /// The name scenario files (`[solver] method`) and `summary.json` (`solver`) use.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::Euler => "euler",
+            Integrator::ClosedLoop { .. } => "closed-loop",
+            Integrator::Rk4 => "rk4",
+        }
+    }
+}
+
+/// Serialises as [`Integrator::name`]; the gains are the scenario's, reported beside it.
+impl serde::Serialize for Integrator {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}
+
+/// Which torque model is used. Serialises as the name scenario files use (`dynamics = ...`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Dynamics {
     /// `tau = g(q) - J^T F` (the report's).
     QuasiStatic,
     /// Full inverse dynamics along the trajectory.
     Full,
+}
+
+impl Dynamics {
+    /// The name scenario files and `summary.json` use: `"quasi-static"` or `"full"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Dynamics::QuasiStatic => "quasi-static",
+            Dynamics::Full => "full",
+        }
+    }
 }
 
 /// The pen's contact with the wall.
@@ -648,19 +678,15 @@ fn finish(task: &Task, summary: &mut Summary) {
     }
     let threshold = task.solve.singular_threshold;
     if summary.singular_samples > 0 {
-        summary.warnings.push(format!(
-            "the Jacobian is singular or nearly so (smallest singular value {:.3e} < {threshold:.1e}, \
-             rank {} of {}) at {} of {} samples, first minimum at t = {:.3} s: the arm cannot move the pen \
-             in some direction there. The task never asks for that motion, and the joint rates are the minimum-norm \
-             solution, but how the motion is shared between aligned joint axes is then a choice of that \
-             rule, not of the task, and so are the torques of those joints.",
-            summary.min_singular_value,
-            summary.min_rank,
-            task.model.dof().min(6),
-            summary.singular_samples,
-            summary.samples,
-            summary.min_singular_value_time
-        ));
+        summary.warnings.push(Warning::Singular {
+            sigma_min: summary.min_singular_value,
+            threshold,
+            rank: summary.min_rank,
+            full_rank: task.model.dof().min(6),
+            samples: summary.singular_samples,
+            total_samples: summary.samples,
+            first_time: summary.min_singular_value_time,
+        });
     }
     if task.dynamics == Dynamics::Full {
         if let Some(first) = task.schedule.segments.first() {
@@ -668,23 +694,17 @@ fn finish(task: &Task, summary: &mut Summary) {
             let constant = (first.progress(0.0).1 - first.progress(first.duration).1).abs() < 1e-15
                 && first.progress(0.0).1 > 0.0;
             if jumps && constant {
-                summary.warnings.push(
-                    "full dynamics with constant speed per segment: the speed jumps at segment ends, so the \
-                     joint accelerations (and the inertial torques) spike over one step there. Use `speed` \
-                     timing with an acceleration limit for physical accelerations."
-                        .to_string(),
-                );
+                summary.warnings.push(Warning::AccelerationSpike);
             }
         }
     }
     for v in &summary.violations {
-        summary.warnings.push(v.describe());
+        summary.warnings.push(Warning::Violation(v.clone()));
     }
     if summary.closed_path && summary.closure_error > task.tracking_tolerance {
-        summary.warnings.push(format!(
-            "the drawn shape does not close: the pen ends {:.3} mm from where it started",
-            summary.closure_error * 1e3
-        ));
+        summary.warnings.push(Warning::OpenShape {
+            gap: summary.closure_error,
+        });
     }
 }
 

@@ -1,25 +1,34 @@
 //! Statistics of a drawing run, accumulated sample by sample (no sample is stored).
 
-use crate::model::Model;
+use serde::Serialize;
 
-/// One kind of limit a sample can break.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+use crate::model::Model;
+use crate::task::warning::Warning;
+
+/// One kind of limit a sample can break. Serialises as its [`ViolationKind::key`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub enum ViolationKind {
+    #[serde(rename = "joint_limit")]
     /// Joint position outside its range.
     PositionLimit,
     /// Joint speed above its limit.
+    #[serde(rename = "speed")]
     VelocityLimit,
     /// Joint torque magnitude above its rating.
+    #[serde(rename = "rating")]
     RatedTorque,
     /// The pen is farther from the ideal path than the tracking tolerance.
+    #[serde(rename = "tracking")]
     Tracking,
     /// The path is not followed because the arm cannot get there: stretched out (tracking
     /// error beyond the tolerance at a singular Jacobian whose lost direction is mostly a
     /// translation of the pen, so the pen cannot move that way). Drawings certainly out of reach fail before the run
     /// ([`crate::task::reach`]).
+    #[serde(rename = "reach")]
     Reach,
     /// A link's capsule reaches through the wall plane ([`crate::task::clearance`]); `joint`
     /// holds the link number.
+    #[serde(rename = "wall_crossing")]
     WallCrossing,
 }
 
@@ -155,7 +164,7 @@ pub struct LinkClearance {
 }
 
 /// The first sample that broke a limit, and how often it was broken.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Violation {
     /// What was broken.
     pub kind: ViolationKind,
@@ -322,8 +331,8 @@ pub struct Summary {
     pub min_manipulability: f64,
     /// Limits broken, first occurrence of each kind and joint.
     pub violations: Vec<Violation>,
-    /// Warnings for the user, in plain words.
-    pub warnings: Vec<String>,
+    /// Warnings for the user: typed, printed in plain words by `Display`.
+    pub warnings: Vec<Warning>,
     /// The largest `|tau|` of each joint and when it happened.
     pub torque_peaks: Vec<Peak>,
     /// Per joint, the pressing forces that keep it within its rating along the whole run
