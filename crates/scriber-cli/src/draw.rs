@@ -1,26 +1,20 @@
 //! `scriber draw`: run a drawing scenario, write the trajectory, the summary and the plots.
 
 use crate::cli::DrawArgs;
-use crate::output::{write_atomic, write_atomic_with};
+use crate::output::{self, write_atomic, write_atomic_with};
 use crate::plot;
 use anyhow::{Context, Result};
 use scriber::task::redundancy::{joint_limit_margins, worst_joint_limit_margin};
 use scriber::task::scenario::Scenario;
-use scriber::task::simulate::{simulate, Dynamics, Sample, Task};
+use scriber::task::simulate::{simulate, Dynamics, Sample};
 use scriber::task::summary::{JointStats, Summary, When};
 use scriber::task::verdict::Verdict;
 use scriber::task::warning::Warning;
-use scriber::JointKind;
 use serde_json::{json, Value};
 use std::io::Write;
 use std::ops::ControlFlow;
 use std::process::ExitCode;
 use std::time::Instant;
-
-/// Bytes a CSV field takes on average, comma included: shortest round-trip floats are up
-/// to 24 characters; the example scenarios write 15 to 20 bytes a field, and a
-/// 10^6-sample UR run with 54 columns wrote 0.93 GB, 17.2 bytes a field.
-const CSV_BYTES_PER_FIELD: f64 = 18.0;
 
 /// How many plot buckets to keep; each keeps its minimum and maximum, so peaks survive.
 const PLOT_BUCKETS: usize = 4000;
@@ -114,81 +108,6 @@ impl PlotData {
         self.bucket_len = 0;
         if self.pen_down != Some(false) {
             self.drawn.push(wall_mm);
-        }
-    }
-}
-
-fn csv_header(task: &Task) -> Vec<String> {
-    let n = task.model.dof();
-    let kinds: Vec<JointKind> = task.model.joints().iter().map(|j| j.kind).collect();
-    let unit = |i: usize, rev: &str, pri: &str| -> String {
-        if kinds[i] == JointKind::Revolute {
-            rev.to_string()
-        } else {
-            pri.to_string()
-        }
-    };
-    let mut h = vec!["time_s".to_string(), "segment".to_string()];
-    for (prefix, rev, pri) in [
-        ("q", "rad", "m"),
-        ("qd", "rad_s", "m_s"),
-        ("qdd", "rad_s2", "m_s2"),
-    ] {
-        h.extend((0..n).map(|i| format!("{prefix}{}_{}", i + 1, unit(i, rev, pri))));
-    }
-    for prefix in ["tcp", "ideal"] {
-        h.extend(["x", "y", "z"].iter().map(|a| format!("{prefix}_{a}_m")));
-    }
-    h.push("tracking_error_m".into());
-    h.push("orientation_error_rad".into());
-    for prefix in ["tau", "gravity", "contact", "inertial"] {
-        h.extend((0..n).map(|i| format!("{prefix}{}_{}", i + 1, unit(i, "Nm", "N"))));
-    }
-    h.push("manipulability".into());
-    h.push("sigma_min".into());
-    h.push("stroke".into());
-    h.push("pen_down".into());
-    h
-}
-
-/// One CSV row; floats in their shortest round-trip form (ryu), without allocating.
-fn csv_row(sample: &Sample, row: &mut csv::ByteRecord, number: &mut ryu::Buffer) {
-    row.clear();
-    row.push_field(number.format(sample.time).as_bytes());
-    let mut digits = [0u8; 20];
-    row.push_field(integer_digits(sample.segment, &mut digits));
-    let mut push = |v: f64| row.push_field(number.format(v).as_bytes());
-    for values in [sample.q, sample.qd, sample.qdd] {
-        values.iter().for_each(|&v| push(v));
-    }
-    for p in [sample.tcp, sample.ideal] {
-        p.iter().for_each(|&v| push(v));
-    }
-    push(sample.tracking_error);
-    push(sample.orientation_error);
-    for values in [
-        sample.tau,
-        sample.tau_gravity,
-        sample.tau_contact,
-        sample.tau_inertial,
-    ] {
-        values.iter().for_each(|&v| push(v));
-    }
-    push(sample.manipulability);
-    push(sample.sigma_min);
-    row.push_field(integer_digits(sample.stroke, &mut digits));
-    row.push_field(if sample.pen_down { b"1" } else { b"0" });
-}
-
-/// The decimal digits of `value`, written into `buffer`.
-fn integer_digits(mut value: usize, buffer: &mut [u8; 20]) -> &[u8] {
-    let mut start = buffer.len();
-    loop {
-        start -= 1;
-        buffer[start] = b'0' + (value % 10) as u8;
-        value /= 10;
-        if value == 0 {
-            return &buffer[start..];
         }
     }
 }
@@ -469,9 +388,9 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
             ControlFlow::Continue(())
         })?
     } else {
-        let header = csv_header(task);
+        let header = output::csv::header(&task.model);
         let rows = samples.div_ceil(every) + usize::from((samples - 1) % every != 0);
-        let estimate = rows as f64 * header.len() as f64 * CSV_BYTES_PER_FIELD;
+        let estimate = rows as f64 * header.len() as f64 * output::csv::CSV_BYTES_PER_FIELD;
         if estimate > args.csv_warn_gb * 1e9 {
             eprintln!(
                 "warning: trajectory.csv will be about {:.1} GB ({rows} rows of {} columns): \
@@ -489,7 +408,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
             let mut failure = None;
             let result = simulate(task, |sample| {
                 if kept(sample.index) {
-                    csv_row(sample, &mut row, &mut number);
+                    output::csv::row(sample, &mut row, &mut number);
                     if let Err(e) = writer.write_byte_record(&row) {
                         failure = Some(e);
                         return ControlFlow::Break(());

@@ -1,5 +1,10 @@
-//! Writing files so that nothing a user already had is overwritten half way: each file is
-//! written to a temporary sibling and renamed over the destination.
+//! The files a run writes, one module each, and the one way they are written: so that
+//! nothing a user already had is overwritten half way, each file is written to a temporary
+//! sibling and renamed over the destination.
+//!
+//! - [`csv`], `trajectory.csv`: one column table drives the header and the rows.
+
+pub mod csv;
 
 use anyhow::{Context, Result};
 use std::io::Write;
