@@ -12,6 +12,10 @@
 
 #[path = "../src/plot.rs"]
 mod plot;
+// The plots are written through the binary's atomic writer; the rest of it is unused here.
+#[allow(dead_code)]
+#[path = "../src/output/mod.rs"]
+mod output;
 
 use std::f64::consts::PI;
 use std::path::PathBuf;

@@ -3,9 +3,10 @@
 //!
 //! Every figure is written twice, as SVG and as PNG. Text comes from DejaVu
 //! Sans, which is embedded in the binary (see `assets/`), so the plots look the
-//! same on a machine without any system font. Files are written atomically: a
-//! figure is rendered into a temporary file next to its destination and then
-//! renamed over it, so a failed run never leaves half a file behind.
+//! same on a machine without any system font. Files are written atomically
+//! ([`crate::output::Staged`]): a figure is rendered into temporary files next
+//! to its destinations and both are renamed over them once both are written, so
+//! a failed run never leaves half a file behind.
 //!
 //! Large inputs are decimated before drawing (min/max per bucket, so peaks
 //! survive) and non-finite values are skipped: the line is broken where they
@@ -15,6 +16,8 @@ use std::path::Path;
 use std::sync::OnceLock;
 
 use anyhow::{anyhow, bail, Context, Result};
+
+use crate::output::Staged;
 use plotters::chart::SeriesAnno;
 use plotters::coord::cartesian::Cartesian2d;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
@@ -225,13 +228,13 @@ fn write_both(svg_path: &Path, png_path: &Path, size: (u32, u32), fig: &impl Fig
         root.present()
             .map_err(|e| anyhow!("rendering the SVG failed: {e}"))?;
     }
-    let svg_tmp = temp_beside(svg_path, ".svg")?;
+    let svg_tmp = Staged::beside(svg_path, ".svg")?;
     std::fs::write(svg_tmp.path(), svg.as_bytes())
         .with_context(|| format!("cannot write {}", svg_tmp.path().display()))?;
 
     // PNG: the bitmap backend encodes by file extension, so the temporary file
     // ends in ".png".
-    let png_tmp = temp_beside(png_path, ".png")?;
+    let png_tmp = Staged::beside(png_path, ".png")?;
     {
         let root = BitMapBackend::new(png_tmp.path(), size).into_drawing_area();
         fig.draw(&root, true)
@@ -240,40 +243,8 @@ fn write_both(svg_path: &Path, png_path: &Path, size: (u32, u32), fig: &impl Fig
             .map_err(|e| anyhow!("cannot encode the PNG into {}: {e}", png_tmp.path().display()))?;
     }
 
-    persist(svg_tmp, svg_path)?;
-    persist(png_tmp, png_path)?;
-    Ok(())
-}
-
-/// Creates an empty temporary file in the directory of `dest`.
-fn temp_beside(dest: &Path, suffix: &str) -> Result<tempfile::NamedTempFile> {
-    let dir = match dest.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let mut builder = tempfile::Builder::new();
-    builder.prefix(".scriber-plot-").suffix(suffix);
-    // A temporary file is private (0600) by default; a plot should get the
-    // usual permissions of a new file (0666 less the umask).
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        builder.permissions(std::fs::Permissions::from_mode(0o666));
-    }
-    builder.tempfile_in(dir).with_context(|| {
-        format!(
-            "cannot create a temporary file in {} for {}",
-            dir.display(),
-            dest.display()
-        )
-    })
-}
-
-fn persist(tmp: tempfile::NamedTempFile, dest: &Path) -> Result<()> {
-    tmp.persist(dest)
-        .map_err(|e| e.error)
-        .with_context(|| format!("cannot move the finished plot to {}", dest.display()))?;
-    Ok(())
+    svg_tmp.commit()?;
+    png_tmp.commit()
 }
 
 fn font(size: f64) -> FontDesc<'static> {

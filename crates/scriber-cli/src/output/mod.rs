@@ -8,7 +8,7 @@ pub mod csv;
 
 use anyhow::{Context, Result};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Writes `contents` to `path` atomically.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
@@ -21,30 +21,77 @@ pub fn write_atomic_with<F>(path: &Path, fill: F) -> Result<()>
 where
     F: FnOnce(&mut std::io::BufWriter<&std::fs::File>) -> Result<()>,
 {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let temp = tempfile::NamedTempFile::new_in(dir)
-        .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
+    let staged = Staged::beside(path, "")?;
     {
-        let mut writer = std::io::BufWriter::new(temp.as_file());
+        let mut writer = std::io::BufWriter::new(staged.file());
         fill(&mut writer).with_context(|| format!("cannot write {}", path.display()))?;
         writer
             .flush()
             .with_context(|| format!("cannot write {}", path.display()))?;
     }
-    // Temporary files are private (0600); the result should be an ordinary file.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        let mode = std::fs::metadata(path)
-            .map(|m| m.permissions().mode() & 0o777)
-            .unwrap_or(0o644);
-        std::fs::set_permissions(temp.path(), std::fs::Permissions::from_mode(mode))
-            .with_context(|| format!("cannot set the permissions of {}", temp.path().display()))?;
+    staged.commit()
+}
+
+/// A file being written beside its destination, which it replaces on [`Staged::commit`];
+/// dropped uncommitted, it is removed and the destination stays as it was. Several staged
+/// files are committed together when all of them are written (a figure's SVG and PNG).
+pub struct Staged {
+    temp: tempfile::NamedTempFile,
+    destination: PathBuf,
+}
+
+impl Staged {
+    /// An empty temporary file in the directory of `destination`, its name ending in
+    /// `suffix` (encoders that choose the format by extension need it).
+    pub fn beside(destination: &Path, suffix: &str) -> Result<Self> {
+        let dir = match destination.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let temp = tempfile::Builder::new()
+            .prefix(".scriber-")
+            .suffix(suffix)
+            .tempfile_in(dir)
+            .with_context(|| {
+                format!(
+                    "cannot create a temporary file in {} for {}",
+                    dir.display(),
+                    destination.display()
+                )
+            })?;
+        Ok(Staged {
+            temp,
+            destination: destination.to_path_buf(),
+        })
     }
-    temp.persist(path)
-        .with_context(|| format!("cannot replace {}", path.display()))?;
-    Ok(())
+
+    /// Where the temporary file is.
+    pub fn path(&self) -> &Path {
+        self.temp.path()
+    }
+
+    /// The temporary file, open for writing.
+    pub fn file(&self) -> &std::fs::File {
+        self.temp.as_file()
+    }
+
+    /// Renames the temporary file over the destination.
+    pub fn commit(self) -> Result<()> {
+        let path = &self.destination;
+        // Temporary files are private (0600); the result should be an ordinary file, or keep
+        // the permissions of the file it replaces.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = std::fs::metadata(path)
+                .map(|m| m.permissions().mode() & 0o777)
+                .unwrap_or(0o644);
+            std::fs::set_permissions(self.temp.path(), std::fs::Permissions::from_mode(mode))
+                .with_context(|| format!("cannot set the permissions of {}", self.temp.path().display()))?;
+        }
+        self.temp
+            .persist(path)
+            .with_context(|| format!("cannot replace {}", path.display()))?;
+        Ok(())
+    }
 }
