@@ -1,6 +1,7 @@
 //! `scriber draw`: run a drawing scenario, write the trajectory, the summary and the plots.
 
 use crate::cli::DrawArgs;
+use crate::output::decimate::TorqueEnvelope;
 use crate::output::{self, write_atomic, write_atomic_with};
 use crate::plot;
 use anyhow::{Context, Result};
@@ -19,16 +20,10 @@ use std::time::Instant;
 /// How many plot buckets to keep; each keeps its minimum and maximum, so peaks survive.
 const PLOT_BUCKETS: usize = 4000;
 
-/// Plot data kept while streaming: per bucket of samples, the first and last time, and the
-/// minimum and maximum of every series.
+/// Plot data kept while streaming: the torque envelope, and the pen tip on the wall at every
+/// bucket's ends and every change of the pen.
 struct PlotData {
-    stride: usize,
-    time: Vec<f64>,
-    /// `series[s][joint]`: values, two a bucket (min then max).
-    series: Vec<Vec<Vec<f64>>>,
-    bucket: Vec<Vec<(f64, f64)>>,
-    bucket_start: f64,
-    bucket_len: usize,
+    torques: TorqueEnvelope,
     /// The pen tip on the wall while the pen is down, mm; strokes separated by NaN.
     drawn: Vec<[f64; 2]>,
     /// Whether the previous sample had the pen down.
@@ -38,12 +33,7 @@ struct PlotData {
 impl PlotData {
     fn new(samples: usize, dof: usize) -> Self {
         PlotData {
-            stride: samples.div_ceil(PLOT_BUCKETS).max(1),
-            time: Vec::new(),
-            series: vec![vec![Vec::new(); dof]; 4],
-            bucket: vec![vec![(f64::INFINITY, f64::NEG_INFINITY); dof]; 4],
-            bucket_start: 0.0,
-            bucket_len: 0,
+            torques: TorqueEnvelope::new(samples, PLOT_BUCKETS, dof),
             drawn: Vec::new(),
             pen_down: None,
         }
@@ -57,55 +47,22 @@ impl PlotData {
             _ => {}
         }
         self.pen_down = Some(sample.pen_down);
-        if self.bucket_len == 0 {
-            self.bucket_start = sample.time;
-            if sample.pen_down {
-                self.drawn.push(wall_mm);
-            }
+        if self.torques.between_buckets() && sample.pen_down {
+            self.drawn.push(wall_mm);
         }
-        for (s, values) in [
-            sample.tau,
-            sample.tau_gravity,
-            sample.tau_contact,
-            sample.tau_inertial,
-        ]
-        .iter()
-        .enumerate()
-        {
-            for (j, &v) in values.iter().enumerate() {
-                let b = &mut self.bucket[s][j];
-                *b = (b.0.min(v), b.1.max(v));
-            }
-        }
-        self.bucket_len += 1;
-        if self.bucket_len == self.stride {
-            self.flush(sample.time, wall_mm);
+        if self.torques.add(sample) {
+            self.bucket_closed(wall_mm);
         }
     }
 
-    fn flush(&mut self, end_time: f64, wall_mm: [f64; 2]) {
-        if self.bucket_len == 0 {
-            return;
+    /// Closes the last bucket at the end of the run, the pen at `wall_mm`.
+    fn flush(&mut self, wall_mm: [f64; 2]) {
+        if self.torques.flush() {
+            self.bucket_closed(wall_mm);
         }
-        if self.stride == 1 {
-            self.time.push(end_time);
-        } else {
-            self.time.push(self.bucket_start);
-            self.time.push(end_time);
-        }
-        for s in 0..4 {
-            for j in 0..self.bucket[s].len() {
-                let (lo, hi) = self.bucket[s][j];
-                if self.stride == 1 {
-                    self.series[s][j].push(lo);
-                } else {
-                    self.series[s][j].push(lo);
-                    self.series[s][j].push(hi);
-                }
-                self.bucket[s][j] = (f64::INFINITY, f64::NEG_INFINITY);
-            }
-        }
-        self.bucket_len = 0;
+    }
+
+    fn bucket_closed(&mut self, wall_mm: [f64; 2]) {
         if self.pen_down != Some(false) {
             self.drawn.push(wall_mm);
         }
@@ -427,9 +384,8 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         summary.expect("the simulation ran")
     };
     progress.finish_and_clear();
-    let last_time = summary.duration;
     let end_mm = plots.drawn.last().copied().unwrap_or([0.0, 0.0]);
-    plots.flush(last_time, end_mm);
+    plots.flush(end_mm);
     let seconds = started.elapsed().as_secs_f64();
 
     let value = summary_json(&scenario, &summary, seconds);
@@ -517,7 +473,7 @@ fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> 
     let rated = task.model.rated_torques();
     let mut series = vec![plot::Series {
         label: "total",
-        per_joint: &plots.series[0],
+        per_joint: plots.torques.part(0),
     }];
     let full = task.dynamics == Dynamics::Full;
     let parts = [("gravity", 1), ("contact", 2), ("inertial", 3)];
@@ -527,7 +483,7 @@ fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> 
         }
         series.push(plot::Series {
             label,
-            per_joint: &plots.series[s],
+            per_joint: plots.torques.part(s),
         });
     }
     let title = format!("{} on {}: joint torques", scenario.name, task.model.name());
@@ -536,7 +492,7 @@ fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> 
         &out.join("torques.png"),
         &plot::TorquePlot {
             title: &title,
-            time: &plots.time,
+            time: plots.torques.time(),
             series: &series,
             joint_labels: &labels,
             units: &units,

@@ -3,8 +3,10 @@
 //! sibling and renamed over the destination.
 //!
 //! - [`csv`], `trajectory.csv`: one column table drives the header and the rows.
+//! - [`decimate`], the one min/max decimation the figures and the report display.
 
 pub mod csv;
+pub mod decimate;
 
 use anyhow::{Context, Result};
 use std::io::Write;

@@ -6,6 +6,7 @@
 //! whatever the number of samples; the CSV is never decimated.
 
 use super::data::{JointCurves, Replay, ReportData, TorqueSeries, WallPath, WallPlane};
+use crate::output::decimate::TorqueEnvelope;
 use scriber::algorithm::forward_kinematics;
 use scriber::math::Vec3;
 use scriber::model::{Data, Model};
@@ -23,87 +24,13 @@ fn pen_down(sample: &Sample) -> bool {
     sample.pen_down
 }
 
-/// Min/max buckets of the four torque series of every joint.
-struct TorqueBuckets {
-    stride: usize,
-    time: Vec<f64>,
-    /// `series[part][joint]`, parts total, gravity, contact, inertial.
-    series: Vec<Vec<Vec<f64>>>,
-    /// Running `(min, max)` of the open bucket.
-    open: Vec<Vec<(f64, f64)>>,
-    open_start: f64,
-    open_end: f64,
-    open_len: usize,
-}
-
-impl TorqueBuckets {
-    fn new(samples: usize, dof: usize) -> Self {
-        TorqueBuckets {
-            stride: samples.div_ceil(TORQUE_BUCKETS).max(1),
-            time: Vec::new(),
-            series: vec![vec![Vec::new(); dof]; 4],
-            open: vec![vec![(f64::INFINITY, f64::NEG_INFINITY); dof]; 4],
-            open_start: 0.0,
-            open_end: 0.0,
-            open_len: 0,
-        }
-    }
-
-    fn add(&mut self, sample: &Sample) {
-        if self.open_len == 0 {
-            self.open_start = sample.time;
-        }
-        self.open_end = sample.time;
-        let parts = [
-            sample.tau,
-            sample.tau_gravity,
-            sample.tau_contact,
-            sample.tau_inertial,
-        ];
-        for (open, values) in self.open.iter_mut().zip(parts) {
-            for (b, &v) in open.iter_mut().zip(values) {
-                *b = (b.0.min(v), b.1.max(v));
-            }
-        }
-        self.open_len += 1;
-        if self.open_len == self.stride {
-            self.flush();
-        }
-    }
-
-    fn flush(&mut self) {
-        if self.open_len == 0 {
-            return;
-        }
-        let single = self.open_len == 1;
-        if single {
-            self.time.push(self.open_end);
-        } else {
-            // The minimum at the bucket's start and the maximum at its end: the curve's
-            // envelope, which is what a plot of this width can show.
-            self.time.push(self.open_start);
-            self.time.push(self.open_end);
-        }
-        for (series, open) in self.series.iter_mut().zip(self.open.iter_mut()) {
-            for (values, b) in series.iter_mut().zip(open.iter_mut()) {
-                values.push(b.0);
-                if !single {
-                    values.push(b.1);
-                }
-                *b = (f64::INFINITY, f64::NEG_INFINITY);
-            }
-        }
-        self.open_len = 0;
-    }
-}
-
 /// Collects what the report shows while the run streams its samples; see the module docs.
 pub struct ReportRecorder {
     model: Model,
     data: Data,
     wall: scriber::task::Wall,
     stride: usize,
-    torques: TorqueBuckets,
+    torques: TorqueEnvelope,
     time: Vec<f64>,
     chain: Vec<f64>,
     /// Which of `[base, joint 1, link 1, joint 2, link 2, ..., tcp]` the chain keeps
@@ -139,7 +66,7 @@ impl ReportRecorder {
         let model = task.model.clone();
         ReportRecorder {
             data: Data::new(&model),
-            torques: TorqueBuckets::new(samples, model.dof()),
+            torques: TorqueEnvelope::new(samples, TORQUE_BUCKETS, model.dof()),
             model,
             wall: task.wall,
             stride: samples.div_ceil(REPLAY_SAMPLES).max(1),
@@ -234,7 +161,7 @@ impl ReportRecorder {
             })
             .collect();
         let rated = task.model.rated_torques();
-        let parts = &self.torques.series;
+        let parts: Vec<&[Vec<f64>]> = (0..4).map(|p| self.torques.part(p)).collect();
         let rounded = |v: &Vec<f64>| v.iter().map(|&x| round_sig(x)).collect::<Vec<_>>();
         let joints = task
             .model
@@ -278,7 +205,7 @@ impl ReportRecorder {
             ),
             strokes: Some(summary.strokes),
             torques: TorqueSeries {
-                time: self.torques.time.iter().map(|&t| round_sig(t)).collect(),
+                time: self.torques.time().iter().map(|&t| round_sig(t)).collect(),
                 segment_starts: task.schedule.segments.iter().map(|s| s.start_time).collect(),
                 inertial: task.dynamics == Dynamics::Full,
                 joints,
