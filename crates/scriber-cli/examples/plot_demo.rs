@@ -10,10 +10,8 @@
 //! `torques_big.{svg,png}` (one million samples with a gap of NaNs, to show
 //! decimation), and prints how long each took.
 
-#[path = "../src/plot.rs"]
-mod plot;
-// The plots are written through the binary's atomic writer; the rest of it is unused here.
-#[allow(dead_code)]
+// The figures, with the rest of the binary's outputs (unused here).
+#[allow(dead_code, unused_imports)]
 #[path = "../src/output/mod.rs"]
 mod output;
 
@@ -22,7 +20,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use plot::{write_shape, write_torques, Series, ShapePlot, TorquePlot};
+use output::figures::{write_shape, write_torques, Series, ShapePlot, TorquePlot};
 
 fn main() -> Result<()> {
     let dir: PathBuf = std::env::args_os()

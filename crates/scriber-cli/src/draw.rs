@@ -2,8 +2,8 @@
 
 use crate::cli::DrawArgs;
 use crate::output::decimate::TorqueEnvelope;
+use crate::output::figures;
 use crate::output::{self, write_atomic, write_atomic_with};
-use crate::plot;
 use anyhow::{Context, Result};
 use scriber::task::redundancy::{joint_limit_margins, worst_joint_limit_margin};
 use scriber::task::scenario::Scenario;
@@ -304,7 +304,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     let started = Instant::now();
     let samples = task.schedule.sample_count();
     let mut plots = PlotData::new(samples, task.model.dof());
-    let mut report = (!args.no_report).then(|| crate::report::ReportRecorder::new(&scenario));
+    let mut report = (!args.no_report).then(|| crate::output::report::ReportRecorder::new(&scenario));
     // A progress bar on a terminal for long runs; indicatif hides it when stderr is not one.
     let progress = if args.quiet || args.json || samples < 200_000 {
         indicatif::ProgressBar::hidden()
@@ -398,7 +398,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     }
     if let Some(report) = report {
         let page = report.finish(&scenario, &summary);
-        crate::report::write_report(&args.out.join("report.html"), &page)?;
+        crate::output::report::write_report(&args.out.join("report.html"), &page)?;
     }
     if args.json {
         let mut out = std::io::stdout().lock();
@@ -456,10 +456,10 @@ fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> 
     };
     let start = mm(&task.path.segments[0].start());
     let title = format!("{}: drawn path on the wall", scenario.name);
-    plot::write_shape(
+    figures::write_shape(
         &out.join("shape.svg"),
         &out.join("shape.png"),
-        &plot::ShapePlot {
+        &figures::ShapePlot {
             title: &title,
             ideal: &ideal,
             drawn: &plots.drawn,
@@ -471,7 +471,7 @@ fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> 
     let labels: Vec<String> = (1..=task.model.dof()).map(|i| format!("joint {i}")).collect();
     let units: Vec<&str> = task.model.joints().iter().map(|j| j.kind.effort_unit()).collect();
     let rated = task.model.rated_torques();
-    let mut series = vec![plot::Series {
+    let mut series = vec![figures::Series {
         label: "total",
         per_joint: plots.torques.part(0),
     }];
@@ -481,16 +481,16 @@ fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> 
         if s == 3 && !full {
             continue;
         }
-        series.push(plot::Series {
+        series.push(figures::Series {
             label,
             per_joint: plots.torques.part(s),
         });
     }
     let title = format!("{} on {}: joint torques", scenario.name, task.model.name());
-    plot::write_torques(
+    figures::write_torques(
         &out.join("torques.svg"),
         &out.join("torques.png"),
-        &plot::TorquePlot {
+        &figures::TorquePlot {
             title: &title,
             time: plots.torques.time(),
             series: &series,

@@ -7,8 +7,6 @@ mod cli;
 mod draw;
 mod eval;
 mod output;
-mod plot;
-mod report;
 mod robot;
 
 use clap::Parser;

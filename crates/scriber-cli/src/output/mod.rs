@@ -4,9 +4,14 @@
 //!
 //! - [`csv`], `trajectory.csv`: one column table drives the header and the rows.
 //! - [`decimate`], the one min/max decimation the figures and the report display.
+//! - [`figures`], the PNG and SVG plots: joint torques over time, the shape on the wall.
+//! - [`report`], `report.html`: the verdict, the summary, interactive plots, the 3D replay.
+//! - `summary.json` is written by `draw` from the library's typed summary.
 
 pub mod csv;
 pub mod decimate;
+pub mod figures;
+pub mod report;
 
 use anyhow::{Context, Result};
 use std::io::Write;

@@ -17,9 +17,9 @@ use anyhow::Result;
 use std::path::Path;
 
 const TEMPLATE: &str = include_str!("template.html");
-const THREE_JS: &str = include_str!("../../assets/js/three.min.js");
-const UPLOT_JS: &str = include_str!("../../assets/js/uPlot.min.js");
-const UPLOT_CSS: &str = include_str!("../../assets/js/uPlot.min.css");
+const THREE_JS: &str = include_str!("../../../assets/js/three.min.js");
+const UPLOT_JS: &str = include_str!("../../../assets/js/uPlot.min.js");
+const UPLOT_CSS: &str = include_str!("../../../assets/js/uPlot.min.css");
 
 /// The page for `report`, as HTML text.
 pub fn render(report: &ReportData) -> Result<String> {
