@@ -5,13 +5,11 @@ use crate::output::decimate::TorqueEnvelope;
 use crate::output::figures;
 use crate::output::{self, write_atomic, write_atomic_with};
 use anyhow::{Context, Result};
-use scriber::task::redundancy::{joint_limit_margins, worst_joint_limit_margin};
+use scriber::task::redundancy::worst_joint_limit_margin;
 use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{simulate, Dynamics, Sample};
-use scriber::task::summary::{JointStats, Summary, When};
+use scriber::task::summary::Summary;
 use scriber::task::verdict::Verdict;
-use scriber::task::warning::Warning;
-use serde_json::{json, Value};
 use std::io::Write;
 use std::ops::ControlFlow;
 use std::process::ExitCode;
@@ -67,154 +65,6 @@ impl PlotData {
             self.drawn.push(wall_mm);
         }
     }
-}
-
-fn stats_json(stats: &JointStats) -> Value {
-    json!({
-        "max": stats.max, "min": stats.min, "mean": stats.mean(), "rms": stats.rms(), "peak": stats.peak(),
-    })
-}
-
-fn when_json(at: &When) -> Value {
-    json!({ "time_s": at.time, "segment": at.segment, "stroke": at.stroke })
-}
-
-/// A JSON number, or `null` for an infinity (JSON has none; the `status` beside it says
-/// `unbounded`).
-fn force_json(force: f64) -> Value {
-    if force.is_finite() {
-        json!(force)
-    } else {
-        Value::Null
-    }
-}
-
-/// The `verdict` object of summary.json.
-fn verdict_json(summary: &Summary) -> Value {
-    let verdict = Verdict::of(summary);
-    let limiting = verdict.limiting_joint.map(|j| {
-        json!({
-            "joint": j.joint, "peak": j.peak, "rated": j.rated, "share": j.share,
-            "time_s": j.at.time, "segment": j.at.segment, "stroke": j.at.stroke,
-        })
-    });
-    let mut first = serde_json::Map::new();
-    for v in &verdict.first_violations {
-        first.insert(
-            v.kind.key().to_string(),
-            json!({
-                "joint": v.joint, "time_s": v.time, "segment": v.segment, "stroke": v.stroke,
-                "value": v.value, "limit": v.limit, "samples": v.samples, "worst": v.worst,
-                "what": v.describe(),
-            }),
-        );
-    }
-    let per_joint: Vec<Value> = summary
-        .headroom
-        .iter()
-        .enumerate()
-        .map(|(i, interval)| match interval {
-            None => json!({ "joint": i + 1, "max_force_n": null, "status": "no rating or no contact force" }),
-            Some(h) => {
-                let largest = h.largest_force();
-                json!({
-                    "joint": i + 1,
-                    "max_force_n": largest.map(force_json),
-                    "min_force_n": if h.lowest > 0.0 { json!(h.lowest) } else { json!(0.0) },
-                    "status": match largest {
-                        None => "none",
-                        Some(f) if f.is_infinite() => "unbounded",
-                        Some(_) => "bounded",
-                    },
-                    "binds_at": h.highest_at.filter(|_| largest.is_some_and(f64::is_finite)).as_ref().map(when_json),
-                })
-            }
-        })
-        .collect();
-    let headroom = verdict.headroom.map(|h| {
-        json!({
-            "max_force_n": h.force.map(force_json),
-            "status": match h.force {
-                None => "none",
-                Some(f) if f.is_infinite() => "unbounded",
-                Some(_) => "bounded",
-            },
-            "joint": h.joint,
-            "binds_at": h.at.filter(|_| h.force.is_some_and(f64::is_finite)).as_ref().map(when_json),
-            "force_n": summary.force,
-        })
-    });
-    let clearance = verdict.link_clearance.map(|c| {
-        json!({ "link": c.link, "distance_m": c.distance, "time_s": c.at.time, "segment": c.at.segment, "stroke": c.at.stroke })
-    });
-    json!({
-        "feasible": verdict.feasible,
-        "limiting_joint": limiting,
-        "first_violations": first,
-        "force_headroom": headroom,
-        "force_headroom_per_joint": per_joint,
-        "link_wall_clearance": clearance,
-        "lines": verdict.lines(summary),
-    })
-}
-
-fn summary_json(scenario: &Scenario, summary: &Summary, seconds: f64) -> Value {
-    let task = &scenario.task;
-    json!({
-        "verdict": verdict_json(summary),
-        "scenario": scenario.name,
-        "robot": summary.robot,
-        "samples": summary.samples,
-        "duration_s": summary.duration,
-        "solver": task.integrator,
-        "dynamics": task.dynamics,
-        "contact": { "force_n": task.contact.force, "friction": task.contact.friction },
-        "start_joints": task.start,
-        "torque": stats_json(&summary.torque),
-        "torque_parts": {
-            "gravity": stats_json(&summary.gravity),
-            "contact": stats_json(&summary.contact),
-            "inertial": stats_json(&summary.inertial),
-        },
-        "joints": { "position": stats_json(&summary.position), "velocity": stats_json(&summary.velocity) },
-        "rated_torque": summary.rated,
-        "torque_margin": summary.torque_margin(),
-        "torque_utilisation": summary.torque_utilisation(),
-        "joint_limit_margin": joint_limit_margins(&task.model, summary),
-        "tracking": {
-            "max_error": summary.max_tracking_error,
-            "max_error_time_s": summary.max_tracking_error_time,
-            "closure_error": summary.closure_error,
-            "end_error": summary.end_error,
-            "closed_path": summary.closed_path,
-            "max_orientation_error_rad": summary.max_orientation_error,
-            "max_wall_distance": summary.max_wall_distance,
-        },
-        "singularity": {
-            "min_singular_value": summary.min_singular_value,
-            "min_singular_value_time_s": summary.min_singular_value_time,
-            "samples_below_threshold": summary.singular_samples,
-            "min_manipulability": summary.min_manipulability,
-            "min_rank": summary.min_rank,
-        },
-        "strokes": {
-            "count": summary.strokes,
-            "pen_up_travel_m": summary.pen_up_travel,
-            "file_order_pen_up_travel_m": summary.file_order_travel,
-            "drawn_length_m": task.path.drawn_length(),
-        },
-        "violations": summary.violations.iter().map(|v| json!({
-            "kind": v.kind.label(), "joint": v.joint, "time_s": v.time, "segment": v.segment,
-            "value": v.value, "limit": v.limit, "samples": v.samples, "worst": v.worst,
-            "stroke": v.stroke,
-        })).collect::<Vec<_>>(),
-        "warnings": summary.warnings.iter().map(ToString::to_string).collect::<Vec<_>>(),
-        // Typed, each once: broken limits are detailed under `violations` already.
-        "warnings_typed": summary.warnings.iter()
-            .filter(|w| !matches!(w, Warning::Violation(_))).collect::<Vec<_>>(),
-        "notes": scenario.notes,
-        "compute_seconds": seconds,
-    })
 }
 
 fn print_summary(scenario: &Scenario, summary: &Summary) {
@@ -388,7 +238,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     plots.flush(end_mm);
     let seconds = started.elapsed().as_secs_f64();
 
-    let value = summary_json(&scenario, &summary, seconds);
+    let value = output::json::SummaryJson::new(&scenario, &summary, seconds);
     let mut text = serde_json::to_string_pretty(&value)?;
     text.push('\n');
     write_atomic(&args.out.join("summary.json"), text.as_bytes())?;

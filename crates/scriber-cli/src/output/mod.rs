@@ -6,11 +6,12 @@
 //! - [`decimate`], the one min/max decimation the figures and the report display.
 //! - [`figures`], the PNG and SVG plots: joint torques over time, the shape on the wall.
 //! - [`report`], `report.html`: the verdict, the summary, interactive plots, the 3D replay.
-//! - `summary.json` is written by `draw` from the library's typed summary.
+//! - [`json`], `summary.json`: the library's typed summary and verdict as typed records.
 
 pub mod csv;
 pub mod decimate;
 pub mod figures;
+pub mod json;
 pub mod report;
 
 use anyhow::{Context, Result};
