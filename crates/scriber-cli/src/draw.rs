@@ -1,8 +1,7 @@
 //! `scriber draw`: run a drawing scenario, write the trajectory, the summary and the plots.
 
 use crate::cli::DrawArgs;
-use crate::output::decimate::TorqueEnvelope;
-use crate::output::figures;
+use crate::output::figures::FigureRecorder;
 use crate::output::{self, write_atomic, write_atomic_with};
 use anyhow::{Context, Result};
 use scriber::task::redundancy::worst_joint_limit_margin;
@@ -14,58 +13,6 @@ use std::io::Write;
 use std::ops::ControlFlow;
 use std::process::ExitCode;
 use std::time::Instant;
-
-/// How many plot buckets to keep; each keeps its minimum and maximum, so peaks survive.
-const PLOT_BUCKETS: usize = 4000;
-
-/// Plot data kept while streaming: the torque envelope, and the pen tip on the wall at every
-/// bucket's ends and every change of the pen.
-struct PlotData {
-    torques: TorqueEnvelope,
-    /// The pen tip on the wall while the pen is down, mm; strokes separated by NaN.
-    drawn: Vec<[f64; 2]>,
-    /// Whether the previous sample had the pen down.
-    pen_down: Option<bool>,
-}
-
-impl PlotData {
-    fn new(samples: usize, dof: usize) -> Self {
-        PlotData {
-            torques: TorqueEnvelope::new(samples, PLOT_BUCKETS, dof),
-            drawn: Vec::new(),
-            pen_down: None,
-        }
-    }
-
-    fn add(&mut self, sample: &Sample, wall_mm: [f64; 2]) {
-        // Every change of the pen is kept, so strokes start and end where they do.
-        match (self.pen_down, sample.pen_down) {
-            (Some(false), true) | (None, true) => self.drawn.push(wall_mm),
-            (Some(true), false) => self.drawn.extend([wall_mm, [f64::NAN, f64::NAN]]),
-            _ => {}
-        }
-        self.pen_down = Some(sample.pen_down);
-        if self.torques.between_buckets() && sample.pen_down {
-            self.drawn.push(wall_mm);
-        }
-        if self.torques.add(sample) {
-            self.bucket_closed(wall_mm);
-        }
-    }
-
-    /// Closes the last bucket at the end of the run, the pen at `wall_mm`.
-    fn flush(&mut self, wall_mm: [f64; 2]) {
-        if self.torques.flush() {
-            self.bucket_closed(wall_mm);
-        }
-    }
-
-    fn bucket_closed(&mut self, wall_mm: [f64; 2]) {
-        if self.pen_down != Some(false) {
-            self.drawn.push(wall_mm);
-        }
-    }
-}
 
 fn print_summary(scenario: &Scenario, summary: &Summary) {
     let task = &scenario.task;
@@ -153,7 +100,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let started = Instant::now();
     let samples = task.schedule.sample_count();
-    let mut plots = PlotData::new(samples, task.model.dof());
+    let mut plots = FigureRecorder::new(samples, task.model.dof());
     let mut report = (!args.no_report).then(|| crate::output::report::ReportRecorder::new(&scenario));
     // A progress bar on a terminal for long runs; indicatif hides it when stderr is not one.
     let progress = if args.quiet || args.json || samples < 200_000 {
@@ -234,8 +181,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         summary.expect("the simulation ran")
     };
     progress.finish_and_clear();
-    let end_mm = plots.drawn.last().copied().unwrap_or([0.0, 0.0]);
-    plots.flush(end_mm);
+    plots.finish();
     let seconds = started.elapsed().as_secs_f64();
 
     let value = output::json::SummaryJson::new(&scenario, &summary, seconds);
@@ -244,7 +190,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     write_atomic(&args.out.join("summary.json"), text.as_bytes())?;
 
     if !args.no_plots {
-        write_plots(&scenario, &plots, &args.out)?;
+        plots.write(&scenario, &args.out)?;
     }
     if let Some(report) = report {
         let page = report.finish(&scenario, &summary);
@@ -282,73 +228,4 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> Result<()> {
-    let task = &scenario.task;
-    let mm = |p: &[f64; 2]| [p[0] * 1e3, p[1] * 1e3];
-    let gap = [f64::NAN, f64::NAN];
-    let strokes = task.path.stroke_polylines(96);
-    let ideal: Vec<[f64; 2]> = strokes
-        .iter()
-        .flat_map(|stroke| stroke.iter().map(mm).chain(std::iter::once(gap)))
-        .collect();
-    let travel: Vec<[f64; 2]> = task
-        .path
-        .travel_moves()
-        .iter()
-        .flat_map(|[a, b]| [mm(a), mm(b), gap])
-        .collect();
-    let stroke_starts: Vec<[f64; 2]> = if strokes.len() > 1 {
-        strokes.iter().map(|stroke| mm(&stroke[0])).collect()
-    } else {
-        Vec::new()
-    };
-    let start = mm(&task.path.segments[0].start());
-    let title = format!("{}: drawn path on the wall", scenario.name);
-    figures::write_shape(
-        &out.join("shape.svg"),
-        &out.join("shape.png"),
-        &figures::ShapePlot {
-            title: &title,
-            ideal: &ideal,
-            drawn: &plots.drawn,
-            start,
-            travel: &travel,
-            stroke_starts: &stroke_starts,
-        },
-    )?;
-    let labels: Vec<String> = (1..=task.model.dof()).map(|i| format!("joint {i}")).collect();
-    let units: Vec<&str> = task.model.joints().iter().map(|j| j.kind.effort_unit()).collect();
-    let rated = task.model.rated_torques();
-    let mut series = vec![figures::Series {
-        label: "total",
-        per_joint: plots.torques.part(0),
-    }];
-    let full = task.dynamics == Dynamics::Full;
-    let parts = [("gravity", 1), ("contact", 2), ("inertial", 3)];
-    for (label, s) in parts {
-        if s == 3 && !full {
-            continue;
-        }
-        series.push(figures::Series {
-            label,
-            per_joint: plots.torques.part(s),
-        });
-    }
-    let title = format!("{} on {}: joint torques", scenario.name, task.model.name());
-    figures::write_torques(
-        &out.join("torques.svg"),
-        &out.join("torques.png"),
-        &figures::TorquePlot {
-            title: &title,
-            time: plots.torques.time(),
-            series: &series,
-            joint_labels: &labels,
-            units: &units,
-            rated: &rated,
-            segment_boundaries: &task.schedule.boundaries(),
-        },
-    )?;
-    Ok(())
 }

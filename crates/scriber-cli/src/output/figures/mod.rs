@@ -12,6 +12,9 @@
 //! survive) and non-finite values are skipped: the line is broken where they
 //! are.
 
+mod recorder;
+pub use recorder::FigureRecorder;
+
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -31,8 +34,8 @@ use plotters::style::{register_font, FontStyle, RGBColor};
 /// name; the SVG backend copies it into `font-family`, where it reads as a CSS
 /// font list, so an SVG viewer without DejaVu Sans falls back to its sans-serif.
 const FONT_FAMILY: &str = "DejaVu Sans, sans-serif";
-static FONT_REGULAR: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-static FONT_BOLD: &[u8] = include_bytes!("../../assets/DejaVuSans-Bold.ttf");
+static FONT_REGULAR: &[u8] = include_bytes!("../../../assets/DejaVuSans.ttf");
+static FONT_BOLD: &[u8] = include_bytes!("../../../assets/DejaVuSans-Bold.ttf");
 
 /// At most this many points are drawn per line series and panel.
 const MAX_POINTS_PER_SERIES: usize = 2400;
