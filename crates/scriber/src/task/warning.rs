@@ -26,6 +26,7 @@ pub enum Warning {
         /// All samples of the run.
         total_samples: usize,
         /// Time of the smallest singular value, s.
+        #[serde(rename = "first_time_s")]
         first_time: f64,
     },
     /// Full dynamics with a constant speed per segment: the speed jumps at segment ends.
@@ -35,6 +36,7 @@ pub enum Warning {
     /// A closed drawing whose drawn shape does not close.
     OpenShape {
         /// Gap between the pen's end and start, m.
+        #[serde(rename = "gap_m")]
         gap: f64,
     },
 }
@@ -86,7 +88,7 @@ mod tests {
         );
         let json = serde_json::to_value(&w).unwrap();
         assert_eq!(json["kind"], "open_shape");
-        assert_eq!(json["gap"], 0.0012345);
+        assert_eq!(json["gap_m"], 0.0012345);
     }
 
     #[test]
