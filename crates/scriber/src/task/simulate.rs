@@ -713,6 +713,26 @@ mod tests {
     use super::*;
     use crate::task::scenario::Scenario;
 
+    #[test]
+    fn solver_and_dynamics_serialise_as_the_scenario_files_spell_them() {
+        let closed = Integrator::ClosedLoop {
+            position_gain: 5.0,
+            orientation_gain: 5.0,
+        };
+        for (integrator, name) in [
+            (Integrator::Euler, "euler"),
+            (closed, "closed-loop"),
+            (Integrator::Rk4, "rk4"),
+        ] {
+            assert_eq!(serde_json::to_value(integrator).unwrap(), name);
+            assert_eq!(integrator.name(), name);
+        }
+        for (dynamics, name) in [(Dynamics::QuasiStatic, "quasi-static"), (Dynamics::Full, "full")] {
+            assert_eq!(serde_json::to_value(dynamics).unwrap(), name);
+            assert_eq!(dynamics.name(), name);
+        }
+    }
+
     fn run(integrator: Integrator) -> Summary {
         let mut scenario = Scenario::report();
         scenario.task.integrator = integrator;

@@ -97,25 +97,4 @@ mod tests {
             assert_eq!(serde_json::to_value(kind).unwrap(), kind.key());
         }
     }
-
-    #[test]
-    fn solver_and_dynamics_serialise_as_the_scenario_files_spell_them() {
-        use crate::task::simulate::{Dynamics, Integrator};
-        let closed = Integrator::ClosedLoop {
-            position_gain: 5.0,
-            orientation_gain: 5.0,
-        };
-        for (integrator, name) in [
-            (Integrator::Euler, "euler"),
-            (closed, "closed-loop"),
-            (Integrator::Rk4, "rk4"),
-        ] {
-            assert_eq!(serde_json::to_value(integrator).unwrap(), name);
-            assert_eq!(integrator.name(), name);
-        }
-        for (dynamics, name) in [(Dynamics::QuasiStatic, "quasi-static"), (Dynamics::Full, "full")] {
-            assert_eq!(serde_json::to_value(dynamics).unwrap(), name);
-            assert_eq!(dynamics.name(), name);
-        }
-    }
 }
