@@ -1,349 +1,18 @@
 //! `scriber draw`: run a drawing scenario, write the trajectory, the summary and the plots.
 
 use crate::cli::DrawArgs;
-use crate::output::{write_atomic, write_atomic_with};
-use crate::plot;
+use crate::output::figures::FigureRecorder;
+use crate::output::{self, write_atomic, write_atomic_with};
 use anyhow::{Context, Result};
-use scriber::task::redundancy::{joint_limit_margins, worst_joint_limit_margin};
+use scriber::task::redundancy::worst_joint_limit_margin;
 use scriber::task::scenario::Scenario;
-use scriber::task::simulate::{simulate, Dynamics, Integrator, Sample, Task};
-use scriber::task::summary::{JointStats, Summary, When};
+use scriber::task::simulate::{simulate, Dynamics, Sample};
+use scriber::task::summary::Summary;
 use scriber::task::verdict::Verdict;
-use scriber::JointKind;
-use serde_json::{json, Value};
 use std::io::Write;
 use std::ops::ControlFlow;
 use std::process::ExitCode;
 use std::time::Instant;
-
-/// Bytes a CSV field takes on average, comma included: shortest round-trip floats are up
-/// to 24 characters; the example scenarios write 15 to 20 bytes a field, and a
-/// 10^6-sample UR run with 54 columns wrote 0.93 GB, 17.2 bytes a field.
-const CSV_BYTES_PER_FIELD: f64 = 18.0;
-
-/// How many plot buckets to keep; each keeps its minimum and maximum, so peaks survive.
-const PLOT_BUCKETS: usize = 4000;
-
-/// Plot data kept while streaming: per bucket of samples, the first and last time, and the
-/// minimum and maximum of every series.
-struct PlotData {
-    stride: usize,
-    time: Vec<f64>,
-    /// `series[s][joint]`: values, two a bucket (min then max).
-    series: Vec<Vec<Vec<f64>>>,
-    bucket: Vec<Vec<(f64, f64)>>,
-    bucket_start: f64,
-    bucket_len: usize,
-    /// The pen tip on the wall while the pen is down, mm; strokes separated by NaN.
-    drawn: Vec<[f64; 2]>,
-    /// Whether the previous sample had the pen down.
-    pen_down: Option<bool>,
-}
-
-impl PlotData {
-    fn new(samples: usize, dof: usize) -> Self {
-        PlotData {
-            stride: samples.div_ceil(PLOT_BUCKETS).max(1),
-            time: Vec::new(),
-            series: vec![vec![Vec::new(); dof]; 4],
-            bucket: vec![vec![(f64::INFINITY, f64::NEG_INFINITY); dof]; 4],
-            bucket_start: 0.0,
-            bucket_len: 0,
-            drawn: Vec::new(),
-            pen_down: None,
-        }
-    }
-
-    fn add(&mut self, sample: &Sample, wall_mm: [f64; 2]) {
-        // Every change of the pen is kept, so strokes start and end where they do.
-        match (self.pen_down, sample.pen_down) {
-            (Some(false), true) | (None, true) => self.drawn.push(wall_mm),
-            (Some(true), false) => self.drawn.extend([wall_mm, [f64::NAN, f64::NAN]]),
-            _ => {}
-        }
-        self.pen_down = Some(sample.pen_down);
-        if self.bucket_len == 0 {
-            self.bucket_start = sample.time;
-            if sample.pen_down {
-                self.drawn.push(wall_mm);
-            }
-        }
-        for (s, values) in [
-            sample.tau,
-            sample.tau_gravity,
-            sample.tau_contact,
-            sample.tau_inertial,
-        ]
-        .iter()
-        .enumerate()
-        {
-            for (j, &v) in values.iter().enumerate() {
-                let b = &mut self.bucket[s][j];
-                *b = (b.0.min(v), b.1.max(v));
-            }
-        }
-        self.bucket_len += 1;
-        if self.bucket_len == self.stride {
-            self.flush(sample.time, wall_mm);
-        }
-    }
-
-    fn flush(&mut self, end_time: f64, wall_mm: [f64; 2]) {
-        if self.bucket_len == 0 {
-            return;
-        }
-        if self.stride == 1 {
-            self.time.push(end_time);
-        } else {
-            self.time.push(self.bucket_start);
-            self.time.push(end_time);
-        }
-        for s in 0..4 {
-            for j in 0..self.bucket[s].len() {
-                let (lo, hi) = self.bucket[s][j];
-                if self.stride == 1 {
-                    self.series[s][j].push(lo);
-                } else {
-                    self.series[s][j].push(lo);
-                    self.series[s][j].push(hi);
-                }
-                self.bucket[s][j] = (f64::INFINITY, f64::NEG_INFINITY);
-            }
-        }
-        self.bucket_len = 0;
-        if self.pen_down != Some(false) {
-            self.drawn.push(wall_mm);
-        }
-    }
-}
-
-fn csv_header(task: &Task) -> Vec<String> {
-    let n = task.model.dof();
-    let kinds: Vec<JointKind> = task.model.joints().iter().map(|j| j.kind).collect();
-    let unit = |i: usize, rev: &str, pri: &str| -> String {
-        if kinds[i] == JointKind::Revolute {
-            rev.to_string()
-        } else {
-            pri.to_string()
-        }
-    };
-    let mut h = vec!["time_s".to_string(), "segment".to_string()];
-    for (prefix, rev, pri) in [
-        ("q", "rad", "m"),
-        ("qd", "rad_s", "m_s"),
-        ("qdd", "rad_s2", "m_s2"),
-    ] {
-        h.extend((0..n).map(|i| format!("{prefix}{}_{}", i + 1, unit(i, rev, pri))));
-    }
-    for prefix in ["tcp", "ideal"] {
-        h.extend(["x", "y", "z"].iter().map(|a| format!("{prefix}_{a}_m")));
-    }
-    h.push("tracking_error_m".into());
-    h.push("orientation_error_rad".into());
-    for prefix in ["tau", "gravity", "contact", "inertial"] {
-        h.extend((0..n).map(|i| format!("{prefix}{}_{}", i + 1, unit(i, "Nm", "N"))));
-    }
-    h.push("manipulability".into());
-    h.push("sigma_min".into());
-    h.push("stroke".into());
-    h.push("pen_down".into());
-    h
-}
-
-/// One CSV row; floats in their shortest round-trip form (ryu), without allocating.
-fn csv_row(sample: &Sample, row: &mut csv::ByteRecord, number: &mut ryu::Buffer) {
-    row.clear();
-    row.push_field(number.format(sample.time).as_bytes());
-    let mut digits = [0u8; 20];
-    row.push_field(integer_digits(sample.segment, &mut digits));
-    let mut push = |v: f64| row.push_field(number.format(v).as_bytes());
-    for values in [sample.q, sample.qd, sample.qdd] {
-        values.iter().for_each(|&v| push(v));
-    }
-    for p in [sample.tcp, sample.ideal] {
-        p.iter().for_each(|&v| push(v));
-    }
-    push(sample.tracking_error);
-    push(sample.orientation_error);
-    for values in [
-        sample.tau,
-        sample.tau_gravity,
-        sample.tau_contact,
-        sample.tau_inertial,
-    ] {
-        values.iter().for_each(|&v| push(v));
-    }
-    push(sample.manipulability);
-    push(sample.sigma_min);
-    row.push_field(integer_digits(sample.stroke, &mut digits));
-    row.push_field(if sample.pen_down { b"1" } else { b"0" });
-}
-
-/// The decimal digits of `value`, written into `buffer`.
-fn integer_digits(mut value: usize, buffer: &mut [u8; 20]) -> &[u8] {
-    let mut start = buffer.len();
-    loop {
-        start -= 1;
-        buffer[start] = b'0' + (value % 10) as u8;
-        value /= 10;
-        if value == 0 {
-            return &buffer[start..];
-        }
-    }
-}
-
-fn stats_json(stats: &JointStats) -> Value {
-    json!({
-        "max": stats.max, "min": stats.min, "mean": stats.mean(), "rms": stats.rms(), "peak": stats.peak(),
-    })
-}
-
-fn integrator_name(integrator: &Integrator) -> &'static str {
-    match integrator {
-        Integrator::Euler => "euler",
-        Integrator::ClosedLoop { .. } => "closed-loop",
-        Integrator::Rk4 => "rk4",
-    }
-}
-
-fn when_json(at: &When) -> Value {
-    json!({ "time_s": at.time, "segment": at.segment, "stroke": at.stroke })
-}
-
-/// A JSON number, or `null` for an infinity (JSON has none; the `status` beside it says
-/// `unbounded`).
-fn force_json(force: f64) -> Value {
-    if force.is_finite() {
-        json!(force)
-    } else {
-        Value::Null
-    }
-}
-
-/// The `verdict` object of summary.json.
-fn verdict_json(summary: &Summary) -> Value {
-    let verdict = Verdict::of(summary);
-    let limiting = verdict.limiting_joint.map(|j| {
-        json!({
-            "joint": j.joint, "peak": j.peak, "rated": j.rated, "share": j.share,
-            "time_s": j.at.time, "segment": j.at.segment, "stroke": j.at.stroke,
-        })
-    });
-    let mut first = serde_json::Map::new();
-    for v in &verdict.first_violations {
-        first.insert(
-            v.kind.key().to_string(),
-            json!({
-                "joint": v.joint, "time_s": v.time, "segment": v.segment, "stroke": v.stroke,
-                "value": v.value, "limit": v.limit, "samples": v.samples, "worst": v.worst,
-                "what": v.describe(),
-            }),
-        );
-    }
-    let per_joint: Vec<Value> = summary
-        .headroom
-        .iter()
-        .enumerate()
-        .map(|(i, interval)| match interval {
-            None => json!({ "joint": i + 1, "max_force_n": null, "status": "no rating or no contact force" }),
-            Some(h) => {
-                let largest = h.largest_force();
-                json!({
-                    "joint": i + 1,
-                    "max_force_n": largest.map(force_json),
-                    "min_force_n": if h.lowest > 0.0 { json!(h.lowest) } else { json!(0.0) },
-                    "status": match largest {
-                        None => "none",
-                        Some(f) if f.is_infinite() => "unbounded",
-                        Some(_) => "bounded",
-                    },
-                    "binds_at": h.highest_at.filter(|_| largest.is_some_and(f64::is_finite)).as_ref().map(when_json),
-                })
-            }
-        })
-        .collect();
-    let headroom = verdict.headroom.map(|h| {
-        json!({
-            "max_force_n": h.force.map(force_json),
-            "status": match h.force {
-                None => "none",
-                Some(f) if f.is_infinite() => "unbounded",
-                Some(_) => "bounded",
-            },
-            "joint": h.joint,
-            "binds_at": h.at.filter(|_| h.force.is_some_and(f64::is_finite)).as_ref().map(when_json),
-            "force_n": summary.force,
-        })
-    });
-    let clearance = verdict.link_clearance.map(|c| {
-        json!({ "link": c.link, "distance_m": c.distance, "time_s": c.at.time, "segment": c.at.segment, "stroke": c.at.stroke })
-    });
-    json!({
-        "feasible": verdict.feasible,
-        "limiting_joint": limiting,
-        "first_violations": first,
-        "force_headroom": headroom,
-        "force_headroom_per_joint": per_joint,
-        "link_wall_clearance": clearance,
-        "lines": verdict.lines(summary),
-    })
-}
-
-fn summary_json(scenario: &Scenario, summary: &Summary, seconds: f64) -> Value {
-    let task = &scenario.task;
-    json!({
-        "verdict": verdict_json(summary),
-        "scenario": scenario.name,
-        "robot": summary.robot,
-        "samples": summary.samples,
-        "duration_s": summary.duration,
-        "solver": integrator_name(&task.integrator),
-        "dynamics": if task.dynamics == Dynamics::Full { "full" } else { "quasi-static" },
-        "contact": { "force_n": task.contact.force, "friction": task.contact.friction },
-        "start_joints": task.start,
-        "torque": stats_json(&summary.torque),
-        "torque_parts": {
-            "gravity": stats_json(&summary.gravity),
-            "contact": stats_json(&summary.contact),
-            "inertial": stats_json(&summary.inertial),
-        },
-        "joints": { "position": stats_json(&summary.position), "velocity": stats_json(&summary.velocity) },
-        "rated_torque": summary.rated,
-        "torque_margin": summary.torque_margin(),
-        "torque_utilisation": summary.torque_utilisation(),
-        "joint_limit_margin": joint_limit_margins(&task.model, summary),
-        "tracking": {
-            "max_error": summary.max_tracking_error,
-            "max_error_time_s": summary.max_tracking_error_time,
-            "closure_error": summary.closure_error,
-            "end_error": summary.end_error,
-            "closed_path": summary.closed_path,
-            "max_orientation_error_rad": summary.max_orientation_error,
-            "max_wall_distance": summary.max_wall_distance,
-        },
-        "singularity": {
-            "min_singular_value": summary.min_singular_value,
-            "min_singular_value_time_s": summary.min_singular_value_time,
-            "samples_below_threshold": summary.singular_samples,
-            "min_manipulability": summary.min_manipulability,
-            "min_rank": summary.min_rank,
-        },
-        "strokes": {
-            "count": summary.strokes,
-            "pen_up_travel_m": summary.pen_up_travel,
-            "file_order_pen_up_travel_m": summary.file_order_travel,
-            "drawn_length_m": task.path.drawn_length(),
-        },
-        "violations": summary.violations.iter().map(|v| json!({
-            "kind": v.kind.label(), "joint": v.joint, "time_s": v.time, "segment": v.segment,
-            "value": v.value, "limit": v.limit, "samples": v.samples, "worst": v.worst,
-            "stroke": v.stroke,
-        })).collect::<Vec<_>>(),
-        "warnings": summary.warnings,
-        "notes": scenario.notes,
-        "compute_seconds": seconds,
-    })
-}
 
 fn print_summary(scenario: &Scenario, summary: &Summary) {
     let task = &scenario.task;
@@ -353,7 +22,7 @@ fn print_summary(scenario: &Scenario, summary: &Summary) {
         summary.robot,
         summary.samples,
         summary.duration,
-        integrator_name(&task.integrator),
+        task.integrator.name(),
         if task.dynamics == Dynamics::Full {
             "full-dynamics"
         } else {
@@ -431,8 +100,8 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
     let started = Instant::now();
     let samples = task.schedule.sample_count();
-    let mut plots = PlotData::new(samples, task.model.dof());
-    let mut report = (!args.no_report).then(|| crate::report::ReportRecorder::new(&scenario));
+    let mut plots = FigureRecorder::new(samples, task.model.dof());
+    let mut report = (!args.no_report).then(|| crate::output::report::ReportRecorder::new(&scenario));
     // A progress bar on a terminal for long runs; indicatif hides it when stderr is not one.
     let progress = if args.quiet || args.json || samples < 200_000 {
         indicatif::ProgressBar::hidden()
@@ -473,9 +142,9 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
             ControlFlow::Continue(())
         })?
     } else {
-        let header = csv_header(task);
+        let header = output::csv::header(&task.model);
         let rows = samples.div_ceil(every) + usize::from((samples - 1) % every != 0);
-        let estimate = rows as f64 * header.len() as f64 * CSV_BYTES_PER_FIELD;
+        let estimate = rows as f64 * header.len() as f64 * output::csv::CSV_BYTES_PER_FIELD;
         if estimate > args.csv_warn_gb * 1e9 {
             eprintln!(
                 "warning: trajectory.csv will be about {:.1} GB ({rows} rows of {} columns): \
@@ -493,7 +162,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
             let mut failure = None;
             let result = simulate(task, |sample| {
                 if kept(sample.index) {
-                    csv_row(sample, &mut row, &mut number);
+                    output::csv::row(sample, &mut row, &mut number);
                     if let Err(e) = writer.write_byte_record(&row) {
                         failure = Some(e);
                         return ControlFlow::Break(());
@@ -512,22 +181,20 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         summary.expect("the simulation ran")
     };
     progress.finish_and_clear();
-    let last_time = summary.duration;
-    let end_mm = plots.drawn.last().copied().unwrap_or([0.0, 0.0]);
-    plots.flush(last_time, end_mm);
+    plots.finish();
     let seconds = started.elapsed().as_secs_f64();
 
-    let value = summary_json(&scenario, &summary, seconds);
+    let value = output::json::SummaryJson::new(&scenario, &summary, seconds);
     let mut text = serde_json::to_string_pretty(&value)?;
     text.push('\n');
     write_atomic(&args.out.join("summary.json"), text.as_bytes())?;
 
     if !args.no_plots {
-        write_plots(&scenario, &plots, &args.out)?;
+        plots.write(&scenario, &args.out)?;
     }
     if let Some(report) = report {
         let page = report.finish(&scenario, &summary);
-        crate::report::write_report(&args.out.join("report.html"), &page)?;
+        crate::output::report::write_report(&args.out.join("report.html"), &page)?;
     }
     if args.json {
         let mut out = std::io::stdout().lock();
@@ -561,73 +228,4 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         return Ok(ExitCode::from(1));
     }
     Ok(ExitCode::SUCCESS)
-}
-
-fn write_plots(scenario: &Scenario, plots: &PlotData, out: &std::path::Path) -> Result<()> {
-    let task = &scenario.task;
-    let mm = |p: &[f64; 2]| [p[0] * 1e3, p[1] * 1e3];
-    let gap = [f64::NAN, f64::NAN];
-    let strokes = task.path.stroke_polylines(96);
-    let ideal: Vec<[f64; 2]> = strokes
-        .iter()
-        .flat_map(|stroke| stroke.iter().map(mm).chain(std::iter::once(gap)))
-        .collect();
-    let travel: Vec<[f64; 2]> = task
-        .path
-        .travel_moves()
-        .iter()
-        .flat_map(|[a, b]| [mm(a), mm(b), gap])
-        .collect();
-    let stroke_starts: Vec<[f64; 2]> = if strokes.len() > 1 {
-        strokes.iter().map(|stroke| mm(&stroke[0])).collect()
-    } else {
-        Vec::new()
-    };
-    let start = mm(&task.path.segments[0].start());
-    let title = format!("{}: drawn path on the wall", scenario.name);
-    plot::write_shape(
-        &out.join("shape.svg"),
-        &out.join("shape.png"),
-        &plot::ShapePlot {
-            title: &title,
-            ideal: &ideal,
-            drawn: &plots.drawn,
-            start,
-            travel: &travel,
-            stroke_starts: &stroke_starts,
-        },
-    )?;
-    let labels: Vec<String> = (1..=task.model.dof()).map(|i| format!("joint {i}")).collect();
-    let units: Vec<&str> = task.model.joints().iter().map(|j| j.kind.effort_unit()).collect();
-    let rated = task.model.rated_torques();
-    let mut series = vec![plot::Series {
-        label: "total",
-        per_joint: &plots.series[0],
-    }];
-    let full = task.dynamics == Dynamics::Full;
-    let parts = [("gravity", 1), ("contact", 2), ("inertial", 3)];
-    for (label, s) in parts {
-        if s == 3 && !full {
-            continue;
-        }
-        series.push(plot::Series {
-            label,
-            per_joint: &plots.series[s],
-        });
-    }
-    let title = format!("{} on {}: joint torques", scenario.name, task.model.name());
-    plot::write_torques(
-        &out.join("torques.svg"),
-        &out.join("torques.png"),
-        &plot::TorquePlot {
-            title: &title,
-            time: &plots.time,
-            series: &series,
-            joint_labels: &labels,
-            units: &units,
-            rated: &rated,
-            segment_boundaries: &task.schedule.boundaries(),
-        },
-    )?;
-    Ok(())
 }
