@@ -232,8 +232,18 @@ fn nodes(schedule: &Schedule) -> impl Iterator<Item = Node> + '_ {
 }
 
 fn rotation_angle(a: &Mat3, b: &Mat3) -> f64 {
-    let cos = (((a.transpose() * b).trace() - 1.0) / 2.0).clamp(-1.0, 1.0);
-    cos.acos()
+    // atan2 of the skew part's size over the symmetric part: `acos` of the trace alone
+    // loses the small angles, about 3e-8 rad of noise floor near the identity.
+    let r = a.transpose() * b;
+    let sin = 0.5
+        * Vec3::new(
+            r[(2, 1)] - r[(1, 2)],
+            r[(0, 2)] - r[(2, 0)],
+            r[(1, 0)] - r[(0, 1)],
+        )
+        .norm();
+    let cos = 0.5 * (r.trace() - 1.0);
+    sin.atan2(cos)
 }
 
 struct Scratch {
@@ -712,6 +722,19 @@ fn finish(task: &Task, summary: &mut Summary) {
 mod tests {
     use super::*;
     use crate::task::scenario::Scenario;
+
+    /// The angle between two orientations, against the angle that made them: tiny angles
+    /// (where `acos` of the trace has a 3e-8 rad floor), a generic one and a half turn.
+    #[test]
+    fn rotation_angle_is_exact_from_tiny_angles_to_a_half_turn() {
+        let base = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1).into_inner();
+        let axis = nalgebra::Unit::new_normalize(Vec3::new(1.0, -2.0, 0.5));
+        for angle in [1e-12, 1e-9, 3e-8, 1e-4, 0.7, 2.5, std::f64::consts::PI] {
+            let turned = base * nalgebra::Rotation3::from_axis_angle(&axis, angle).into_inner();
+            let found = rotation_angle(&base, &turned);
+            assert!((found - angle).abs() <= 1e-15 + 1e-12 * angle, "{angle}: {found}");
+        }
+    }
 
     #[test]
     fn solver_and_dynamics_serialise_as_the_scenario_files_spell_them() {
