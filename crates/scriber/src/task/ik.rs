@@ -607,50 +607,37 @@ fn descend(
         let scale = if step > 0.2 { 0.2 / step } else { 1.0 };
         let xd = Vector6::new(dp.x, dp.y, dp.z, dw.x, dw.y, dw.z) * scale;
         match &null_space {
-            None => {
-                if on_target {
-                    best.solution = Some(finished(model, q, posture));
-                    return best;
-                }
-                z.fill(0.0);
-                step_within_limits(
-                    model,
-                    &solve,
-                    &task_jacobian,
-                    &xd,
-                    &q,
-                    &mut z,
-                    &mut qd,
-                    &mut scratch,
-                );
+            None if on_target => {
+                best.solution = Some(finished(model, q, posture));
+                return best;
             }
-            Some(null_space) => {
-                null_space.motion(model, posture, &q, &mut z);
-                step_within_limits(
-                    model,
-                    &solve,
-                    &task_jacobian,
-                    &xd,
-                    &q,
-                    &mut z,
-                    &mut qd,
-                    &mut scratch,
-                );
-                // Done when on target and the self-motion has settled (or is held by a limit).
-                let mut free_step = qd.clone();
-                let mut moved = q.clone();
-                for (m, d) in moved.iter_mut().zip(&qd) {
-                    *m += d;
-                }
-                clamp_to_limits(model, &mut moved);
-                for i in 0..n {
-                    free_step[i] = moved[i] - q[i];
-                }
-                let settled = free_step.iter().map(|v| v * v).sum::<f64>().sqrt() < 1e-9;
-                if on_target && settled {
-                    best.solution = Some(finished(model, q, posture));
-                    return best;
-                }
+            None => z.fill(0.0),
+            Some(null_space) => null_space.motion(model, posture, &q, &mut z),
+        }
+        step_within_limits(
+            model,
+            &solve,
+            &task_jacobian,
+            &xd,
+            &q,
+            &mut z,
+            &mut qd,
+            &mut scratch,
+        );
+        if null_space.is_some() && on_target {
+            // Done when on target and the self-motion has settled (or is held by a limit).
+            let mut moved: Vec<f64> = q.iter().zip(&qd).map(|(qi, d)| qi + d).collect();
+            clamp_to_limits(model, &mut moved);
+            let settled = moved
+                .iter()
+                .zip(&q)
+                .map(|(m, qi)| (m - qi) * (m - qi))
+                .sum::<f64>()
+                .sqrt()
+                < 1e-9;
+            if settled {
+                best.solution = Some(finished(model, q, posture));
+                return best;
             }
         }
         for (qi, dqi) in q.iter_mut().zip(&qd) {
