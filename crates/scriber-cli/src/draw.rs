@@ -1,9 +1,13 @@
 //! `scriber draw`: run a drawing scenario, write the trajectory, the summary and the plots.
+//!
+//! The files are written into a staging folder beside `--out` and swapped in together at the
+//! end (see [`crate::output::set`]): a failed, interrupted or killed run leaves the previous
+//! outputs as they were.
 
 use crate::cli::DrawArgs;
 use crate::output::figures::FigureRecorder;
 use crate::output::{self, write_atomic, write_atomic_with};
-use anyhow::{Context, Result};
+use anyhow::Result;
 use scriber::task::redundancy::worst_joint_limit_margin;
 use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{simulate, Dynamics, Sample};
@@ -97,7 +101,8 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         None => Scenario::report(),
     };
     let task = &scenario.task;
-    std::fs::create_dir_all(&args.out).with_context(|| format!("cannot create {}", args.out.display()))?;
+    let outputs = output::set::OutputSet::begin(&args.out, args.quiet)?;
+    let out = outputs.dir().to_path_buf();
     let started = Instant::now();
     let samples = task.schedule.sample_count();
     let mut plots = FigureRecorder::new(samples, task.model.dof());
@@ -115,7 +120,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         bar.set_message(format!("scriber draw {}", scenario.name));
         bar
     };
-    let csv_path = args.out.join("trajectory.csv");
+    let csv_path = out.join("trajectory.csv");
     let every = args.csv_every.max(1) as usize;
     let kept = |index: usize| index % every == 0 || index + 1 == samples;
     let mut observe = |sample: &Sample| {
@@ -129,14 +134,6 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         }
     };
     let summary = if args.no_csv {
-        // An old trajectory.csv would pass for this run's.
-        if csv_path.exists() {
-            std::fs::remove_file(&csv_path)
-                .with_context(|| format!("--no-csv: cannot remove the old {}", csv_path.display()))?;
-            if !args.quiet {
-                eprintln!("note: --no-csv: removed the old {}", csv_path.display());
-            }
-        }
         simulate(task, |sample| {
             observe(sample);
             ControlFlow::Continue(())
@@ -187,14 +184,21 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     let value = output::json::SummaryJson::new(&scenario, &summary, seconds);
     let mut text = serde_json::to_string_pretty(&value)?;
     text.push('\n');
-    write_atomic(&args.out.join("summary.json"), text.as_bytes())?;
+    write_atomic(&out.join("summary.json"), text.as_bytes())?;
 
     if !args.no_plots {
-        plots.write(&scenario, &args.out)?;
+        plots.write(&scenario, &out)?;
     }
     if let Some(report) = report {
         let page = report.finish(&scenario, &summary);
-        crate::output::report::write_report(&args.out.join("report.html"), &page)?;
+        crate::output::report::write_report(&out.join("report.html"), &page)?;
+    }
+    // An old trajectory.csv would pass for this run's: it goes with the previous set.
+    let old_csv = args.out.join("trajectory.csv");
+    let replaced_csv = args.no_csv && old_csv.exists();
+    outputs.commit()?;
+    if replaced_csv && !args.quiet {
+        eprintln!("note: --no-csv: removed the old {}", old_csv.display());
     }
     if args.json {
         let mut out = std::io::stdout().lock();

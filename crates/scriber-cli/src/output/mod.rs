@@ -1,7 +1,10 @@
-//! The files a run writes, one module each, and the one way they are written: so that
-//! nothing a user already had is overwritten half way, each file is written to a temporary
-//! sibling and renamed over the destination.
+//! The files a run writes, one module each, and the one way they are written: the whole set
+//! goes into a staging folder beside the output folder and is swapped in at the end
+//! ([`set`]), so a run killed at any moment, a full disk or an unwritable file leaves the
+//! previous set whole. Within it each file is still written to a temporary sibling and
+//! renamed over the destination, so that a file is never seen half written.
 //!
+//! - [`set`], the output folder replaced as a whole, the user's own files carried over.
 //! - [`csv`], `trajectory.csv`: one column table drives the header and the rows.
 //! - [`decimate`], the one min/max decimation the figures and the report display.
 //! - [`figures`], the PNG and SVG plots: joint torques over time, the shape on the wall.
@@ -13,6 +16,7 @@ pub mod decimate;
 pub mod figures;
 pub mod json;
 pub mod report;
+pub mod set;
 
 use anyhow::{Context, Result};
 use std::io::Write;
@@ -32,10 +36,10 @@ where
     let staged = Staged::beside(path, "")?;
     {
         let mut writer = std::io::BufWriter::new(staged.file());
-        fill(&mut writer).with_context(|| format!("cannot write {}", path.display()))?;
+        fill(&mut writer).with_context(|| format!("cannot write {}", set::shown(path).display()))?;
         writer
             .flush()
-            .with_context(|| format!("cannot write {}", path.display()))?;
+            .with_context(|| format!("cannot write {}", set::shown(path).display()))?;
     }
     staged.commit()
 }
@@ -63,8 +67,8 @@ impl Staged {
             .with_context(|| {
                 format!(
                     "cannot create a temporary file in {} for {}",
-                    dir.display(),
-                    destination.display()
+                    set::shown(dir).display(),
+                    set::shown(destination).display()
                 )
             })?;
         Ok(Staged {
@@ -94,12 +98,18 @@ impl Staged {
             let mode = std::fs::metadata(path)
                 .map(|m| m.permissions().mode() & 0o777)
                 .unwrap_or(0o644);
-            std::fs::set_permissions(self.temp.path(), std::fs::Permissions::from_mode(mode))
-                .with_context(|| format!("cannot set the permissions of {}", self.temp.path().display()))?;
+            std::fs::set_permissions(self.temp.path(), std::fs::Permissions::from_mode(mode)).with_context(
+                || {
+                    format!(
+                        "cannot set the permissions of {}",
+                        set::shown(self.temp.path()).display()
+                    )
+                },
+            )?;
         }
         self.temp
             .persist(path)
-            .with_context(|| format!("cannot replace {}", path.display()))?;
+            .with_context(|| format!("cannot replace {}", set::shown(path).display()))?;
         Ok(())
     }
 }

@@ -1,0 +1,394 @@
+//! A run's outputs replaced as a whole: every file is written into a staging folder beside
+//! the output folder, on the same filesystem, and the finished set is swapped in at the end.
+//!
+//! - On Linux the swap is one `renameat2(RENAME_EXCHANGE)`: the output folder shows either the
+//!   whole previous set or the whole new one, at every instant. The previous set, now in the
+//!   staging folder's place, is then deleted. Where the exchange is not available (other
+//!   systems, filesystems without it) the old folder is renamed aside and the new one renamed
+//!   in: between those two renames, a window of two system calls, the output folder does not
+//!   exist (the old set is whole beside it, under the staging name).
+//! - The user's own files in the output folder (every name a draw run does not write, see
+//!   [`OUTPUT_NAMES`]) are carried into the staging folder as hard links (folders are
+//!   recreated, their files linked) just before the swap, so they are in the output folder
+//!   before and after it. Files a previous run wrote and this one does not (plots under
+//!   `--no-plots`, the CSV under `--no-csv`) go with the previous set.
+//! - A run that fails (bad input, a full disk, an unwritable file) or is interrupted
+//!   (SIGINT, SIGTERM) removes its staging folder and leaves the previous set as it was. A run
+//!   killed outright (SIGKILL, a crash) leaves its staging folder, named with its process id
+//!   (`.NAME.scriber-PID-XXXX`); the next run into that folder removes it once that process is
+//!   gone, and says so.
+//! - The output folder must be a folder of its own: an existing file, the current folder or
+//!   one containing it (`--out .`), the filesystem root and a mount point are refused, because
+//!   a folder cannot be swapped there (or the shell would be left in a deleted folder). A
+//!   symbolic link to a folder is followed: the folder it points to is replaced and the link
+//!   stays.
+
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard, Once};
+
+/// Every name a draw run writes into its output folder. Anything else there is the user's
+/// and is carried over to the new set. Names starting with `.scriber-` are temporary files
+/// of earlier scriber versions, which are not carried over either.
+pub const OUTPUT_NAMES: [&str; 7] = [
+    "trajectory.csv",
+    "summary.json",
+    "shape.svg",
+    "shape.png",
+    "torques.svg",
+    "torques.png",
+    "report.html",
+];
+
+/// The staging folder of this process and the output folder it will replace, for the signal
+/// handler (which removes the staging folder) and for messages (which name the output
+/// folder's file, not the staging folder's). Held during the swap, so an interrupt waits for
+/// the swap to finish.
+static ACTIVE: Mutex<Option<(PathBuf, PathBuf)>> = Mutex::new(None);
+
+fn active() -> MutexGuard<'static, Option<(PathBuf, PathBuf)>> {
+    ACTIVE.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// `path` as the user will know it: a path in the staging folder is shown in the output
+/// folder it is written for.
+pub fn shown(path: &Path) -> PathBuf {
+    if let Some((staging, target)) = active().as_ref() {
+        if let Ok(rest) = path.strip_prefix(staging) {
+            return target.join(rest);
+        }
+    }
+    path.to_path_buf()
+}
+
+/// The output folder of a run being written, staged beside it until [`OutputSet::commit`];
+/// dropped uncommitted, the staging folder is removed and the output folder stays as it was.
+pub struct OutputSet {
+    /// The output folder as the user named it (for messages).
+    named: PathBuf,
+    /// The output folder, absolute and with symbolic links resolved.
+    target: PathBuf,
+    staging: PathBuf,
+    done: bool,
+}
+
+impl OutputSet {
+    /// Checks that `out` can be replaced as a whole, removes staging folders that killed runs
+    /// left beside it (saying so on stderr unless `quiet`), and creates this run's.
+    pub fn begin(out: &Path, quiet: bool) -> Result<Self> {
+        let target = resolve(out)?;
+        let parent = target.parent().expect("resolve gives a path with a parent");
+        let name = target.file_name().expect("resolve gives a path with a name");
+        let prefix = format!(".{}.scriber-", name.to_string_lossy());
+        let removed = remove_leftovers(parent, &prefix);
+        if !removed.is_empty() && !quiet {
+            eprintln!(
+                "note: removed {} leftover staging folder(s) of killed runs beside {}",
+                removed.len(),
+                out.display()
+            );
+        }
+        install_signal_handler()?;
+        let staging = create_staging(parent, &prefix).with_context(|| {
+            format!(
+                "cannot create a staging folder in {} for --out {}",
+                parent.display(),
+                out.display()
+            )
+        })?;
+        if let Ok(meta) = std::fs::metadata(&target) {
+            // The new folder keeps the old one's permissions.
+            let _ = std::fs::set_permissions(&staging, meta.permissions());
+        }
+        *active() = Some((staging.clone(), target.clone()));
+        Ok(OutputSet {
+            named: out.to_path_buf(),
+            target,
+            staging,
+            done: false,
+        })
+    }
+
+    /// The folder to write this run's files into.
+    pub fn dir(&self) -> &Path {
+        &self.staging
+    }
+
+    /// Carries the user's files over and swaps the staged set in; the previous set is
+    /// deleted.
+    pub fn commit(mut self) -> Result<()> {
+        let mut guard = active();
+        let shown = self.named.display().to_string();
+        if self.target.is_dir() {
+            carry_user_files(&self.target, &self.staging)
+                .with_context(|| format!("cannot carry your own files in {shown} over to the new outputs"))?;
+            let old = match exchange(&self.staging, &self.target) {
+                Ok(()) => self.staging.clone(),
+                Err(e) if exchange_unsupported(&e) => {
+                    let aside = PathBuf::from(format!("{}-old", self.staging.display()));
+                    std::fs::rename(&self.target, &aside)
+                        .with_context(|| format!("cannot move the previous outputs in {shown} aside"))?;
+                    if let Err(e) = std::fs::rename(&self.staging, &self.target) {
+                        let _ = std::fs::rename(&aside, &self.target);
+                        return Err(e).with_context(|| format!("cannot move the new outputs into {shown}"));
+                    }
+                    aside
+                }
+                Err(e) => {
+                    return Err(e).with_context(|| format!("cannot swap the new outputs into {shown}"));
+                }
+            };
+            self.done = true;
+            if let Err(e) = std::fs::remove_dir_all(&old) {
+                eprintln!(
+                    "warning: the new outputs are in {shown}, but the previous ones could not be removed from {}: {e}",
+                    old.display()
+                );
+            }
+        } else {
+            std::fs::rename(&self.staging, &self.target)
+                .with_context(|| format!("cannot move the new outputs into {shown}"))?;
+            self.done = true;
+        }
+        *guard = None;
+        Ok(())
+    }
+}
+
+impl Drop for OutputSet {
+    fn drop(&mut self) {
+        if !self.done {
+            let mut guard = active();
+            let _ = std::fs::remove_dir_all(&self.staging);
+            *guard = None;
+        }
+    }
+}
+
+/// The output folder, absolute with links resolved, after the checks that it can be swapped.
+/// A missing folder's parents are created.
+fn resolve(out: &Path) -> Result<PathBuf> {
+    let shown = out.display();
+    let target = match std::fs::metadata(out) {
+        Ok(meta) if meta.is_dir() => {
+            std::fs::canonicalize(out).with_context(|| format!("--out {shown}: cannot resolve the folder"))?
+        }
+        Ok(_) => bail!("--out {shown}: exists and is not a folder; give a folder for the outputs"),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            if std::fs::symlink_metadata(out).is_ok() {
+                bail!("--out {shown}: is a symbolic link to nothing; give a folder for the outputs");
+            }
+            let name = match out.file_name() {
+                Some(name) => name.to_os_string(),
+                None => bail!("--out {shown}: expected a folder name"),
+            };
+            let parent = match out.parent() {
+                Some(p) if !p.as_os_str().is_empty() => p,
+                _ => Path::new("."),
+            };
+            std::fs::create_dir_all(parent).with_context(|| format!("cannot create {}", parent.display()))?;
+            std::fs::canonicalize(parent)
+                .with_context(|| format!("--out {shown}: cannot resolve {}", parent.display()))?
+                .join(name)
+        }
+        Err(e) => return Err(e).with_context(|| format!("--out {shown}: cannot read")),
+    };
+    let Some(parent) = target.parent() else {
+        bail!("--out {shown}: is the filesystem root; scriber replaces its output folder as a whole, give a folder of its own");
+    };
+    if let Ok(cwd) = std::env::current_dir().and_then(std::fs::canonicalize) {
+        if cwd.starts_with(&target) {
+            bail!(
+                "--out {shown}: is the current folder or contains it; scriber replaces its output folder as a whole, \
+                 so give a folder of its own, e.g. --out scriber-out"
+            );
+        }
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        if let (Ok(folder), Ok(above)) = (std::fs::metadata(&target), std::fs::metadata(parent)) {
+            if folder.dev() != above.dev() {
+                bail!(
+                    "--out {shown}: is a mount point, which cannot be replaced as a whole; give a folder inside it"
+                );
+            }
+        }
+    }
+    Ok(target)
+}
+
+/// Creates `parent/PREFIXPID-XXXXXXXX`, private to this process until the swap.
+fn create_staging(parent: &Path, prefix: &str) -> std::io::Result<PathBuf> {
+    let pid = std::process::id();
+    let seed = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    let mut attempt = 0u32;
+    loop {
+        let path = parent.join(format!("{prefix}{pid}-{:08x}", seed.wrapping_add(attempt)));
+        match std::fs::create_dir(&path) {
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => attempt += 1,
+            result => return result.map(|()| path),
+        }
+    }
+}
+
+/// Removes the staging folders beside the output folder whose process is gone; returns them.
+fn remove_leftovers(parent: &Path, prefix: &str) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return Vec::new();
+    };
+    let mut removed = Vec::new();
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        let Some(rest) = name.to_str().and_then(|n| n.strip_prefix(prefix)) else {
+            continue;
+        };
+        let Some(pid) = rest.split('-').next().and_then(|p| p.parse::<u32>().ok()) else {
+            continue;
+        };
+        if pid != std::process::id() && !process_alive(pid) {
+            let path = entry.path();
+            if std::fs::remove_dir_all(&path).is_ok() {
+                removed.push(path);
+            }
+        }
+    }
+    removed
+}
+
+fn process_alive(pid: u32) -> bool {
+    #[cfg(unix)]
+    {
+        let Ok(pid) = libc::pid_t::try_from(pid) else {
+            return false;
+        };
+        // SAFETY: signal 0 only checks that the process exists.
+        if unsafe { libc::kill(pid, 0) } == 0 {
+            return true;
+        }
+        // EPERM: it exists, under another user.
+        std::io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = pid;
+        true
+    }
+}
+
+/// Recreates in `staging` every entry of `target` that is not a scriber output: files as hard
+/// links, folders as folders. Outputs written again keep their old permissions.
+fn carry_user_files(target: &Path, staging: &Path) -> std::io::Result<()> {
+    for entry in std::fs::read_dir(target)? {
+        let entry = entry?;
+        let name = entry.file_name();
+        let text = name.to_string_lossy();
+        if OUTPUT_NAMES.contains(&text.as_ref()) {
+            // A replaced output keeps the permissions the user gave it.
+            let new = staging.join(&name);
+            if new.is_file() {
+                std::fs::set_permissions(&new, entry.metadata()?.permissions())?;
+            }
+            continue;
+        }
+        if text.starts_with(".scriber-") {
+            continue;
+        }
+        link_tree(&entry.path(), &staging.join(&name))?;
+    }
+    Ok(())
+}
+
+fn link_tree(from: &Path, to: &Path) -> std::io::Result<()> {
+    let meta = std::fs::symlink_metadata(from)?;
+    if meta.is_dir() {
+        std::fs::create_dir(to)?;
+        for entry in std::fs::read_dir(from)? {
+            let entry = entry?;
+            link_tree(&entry.path(), &to.join(entry.file_name()))?;
+        }
+        std::fs::set_permissions(to, meta.permissions())
+    } else {
+        // Links, sockets and pipes are linked as themselves, not followed.
+        std::fs::hard_link(from, to)
+    }
+}
+
+/// Exchanges the two folders atomically.
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
+    use std::ffi::CString;
+    use std::os::unix::ffi::OsStrExt;
+    let a = CString::new(a.as_os_str().as_bytes())?;
+    let b = CString::new(b.as_os_str().as_bytes())?;
+    // SAFETY: two valid NUL-terminated paths; the raw system call works whatever the C
+    // library's version.
+    let status = unsafe {
+        libc::syscall(
+            libc::SYS_renameat2,
+            libc::AT_FDCWD,
+            a.as_ptr(),
+            libc::AT_FDCWD,
+            b.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        )
+    };
+    if status == 0 {
+        Ok(())
+    } else {
+        Err(std::io::Error::last_os_error())
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_: &Path, _: &Path) -> std::io::Result<()> {
+    Err(std::io::Error::from(std::io::ErrorKind::Unsupported))
+}
+
+/// The exchange is not offered here (an old kernel, a filesystem without it).
+fn exchange_unsupported(e: &std::io::Error) -> bool {
+    #[cfg(unix)]
+    if matches!(
+        e.raw_os_error(),
+        Some(libc::EINVAL) | Some(libc::ENOSYS) | Some(libc::ENOTSUP)
+    ) {
+        return true;
+    }
+    e.kind() == std::io::ErrorKind::Unsupported
+}
+
+/// On SIGINT or SIGTERM, removes the staging folder (waiting for a swap in progress) and
+/// exits with 128 + the signal, as a shell reports it.
+fn install_signal_handler() -> Result<()> {
+    static INSTALL: Once = Once::new();
+    let mut failure = None;
+    INSTALL.call_once(|| {
+        use signal_hook::consts::{SIGINT, SIGTERM};
+        match signal_hook::iterator::Signals::new([SIGINT, SIGTERM]) {
+            Ok(mut signals) => {
+                std::thread::spawn(move || {
+                    if let Some(signal) = signals.forever().next() {
+                        let guard = active();
+                        if let Some((staging, target)) = guard.as_ref() {
+                            // The writer may still add a file while the folder is emptied.
+                            for _ in 0..20 {
+                                if std::fs::remove_dir_all(staging).is_ok() || !staging.exists() {
+                                    break;
+                                }
+                            }
+                            eprintln!("scriber: interrupted; {} is left as it was", target.display());
+                        }
+                        std::process::exit(128 + signal);
+                    }
+                });
+            }
+            Err(e) => failure = Some(e),
+        }
+    });
+    match failure {
+        Some(e) => Err(e).context("cannot install the SIGINT/SIGTERM handler"),
+        None => Ok(()),
+    }
+}
