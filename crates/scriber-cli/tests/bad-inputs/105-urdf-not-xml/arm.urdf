@@ -1,0 +1,2 @@
+robot: two
+links: [base, tool]
