@@ -95,6 +95,34 @@ fn read_tree(dir: &Path) -> BTreeMap<String, Vec<u8>> {
     files
 }
 
+/// Memory and file-size limits for a case, so that one that would allocate or write without
+/// bound (a pending case, or a regression) fails fast instead of burdening the machine.
+fn limit_resources(command: &mut std::process::Command) {
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::process::CommandExt;
+        const MEMORY_BYTES: libc::rlim_t = 4 << 30;
+        const FILE_BYTES: libc::rlim_t = 256 << 20;
+        // SAFETY: setrlimit is async-signal-safe and touches only the child.
+        unsafe {
+            command.pre_exec(|| {
+                for (resource, bytes) in [(libc::RLIMIT_AS, MEMORY_BYTES), (libc::RLIMIT_FSIZE, FILE_BYTES)] {
+                    let limit = libc::rlimit {
+                        rlim_cur: bytes,
+                        rlim_max: bytes,
+                    };
+                    if libc::setrlimit(resource, &limit) != 0 {
+                        return Err(std::io::Error::last_os_error());
+                    }
+                }
+                Ok(())
+            });
+        }
+    }
+    #[cfg(not(target_os = "linux"))]
+    let _ = command;
+}
+
 /// Runs one case; the problems found, empty when it passes.
 fn run_case(case: &Case) -> Vec<String> {
     let work = tempfile::Builder::new()
@@ -115,13 +143,11 @@ fn run_case(case: &Case) -> Vec<String> {
         .iter()
         .map(|a| a.replace("{dir}", dir).replace("{out}", out_arg))
         .collect();
+    let mut command = std::process::Command::new(assert_cmd::cargo::cargo_bin("scriber"));
+    command.args(&args).current_dir(work.path());
+    limit_resources(&mut command);
     let started = Instant::now();
-    let result = Command::cargo_bin("scriber")
-        .expect("the scriber binary is built")
-        .args(&args)
-        .current_dir(work.path())
-        .timeout(TIMEOUT)
-        .output();
+    let result = Command::from_std(command).timeout(TIMEOUT).output();
     let elapsed = started.elapsed();
     let mut problems = Vec::new();
     let output = match result {
