@@ -122,22 +122,7 @@ impl OutputSet {
         if self.target.is_dir() {
             carry_user_files(&self.target, &self.staging)
                 .with_context(|| format!("cannot carry your own files in {shown} over to the new outputs"))?;
-            let old = match exchange(&self.staging, &self.target) {
-                Ok(()) => self.staging.clone(),
-                Err(e) if exchange_unsupported(&e) => {
-                    let aside = PathBuf::from(format!("{}-old", self.staging.display()));
-                    std::fs::rename(&self.target, &aside)
-                        .with_context(|| format!("cannot move the previous outputs in {shown} aside"))?;
-                    if let Err(e) = std::fs::rename(&self.staging, &self.target) {
-                        let _ = std::fs::rename(&aside, &self.target);
-                        return Err(e).with_context(|| format!("cannot move the new outputs into {shown}"));
-                    }
-                    aside
-                }
-                Err(e) => {
-                    return Err(e).with_context(|| format!("cannot swap the new outputs into {shown}"));
-                }
-            };
+            let old = swap(&self.staging, &self.target, &shown, cfg!(target_os = "linux"))?;
             self.done = true;
             if let Err(e) = std::fs::remove_dir_all(&old) {
                 eprintln!(
@@ -163,6 +148,28 @@ impl Drop for OutputSet {
             *guard = None;
         }
     }
+}
+
+/// Puts the folder `staging` in the place of the folder `target`; returns where the previous
+/// `target` now is (to be deleted). With `try_exchange`, one atomic exchange, else (or where
+/// it is unsupported) `target` is renamed aside and `staging` renamed in; if the second
+/// rename fails the first is undone.
+fn swap(staging: &Path, target: &Path, shown: &str, try_exchange: bool) -> Result<PathBuf> {
+    if try_exchange {
+        match exchange(staging, target) {
+            Ok(()) => return Ok(staging.to_path_buf()),
+            Err(e) if exchange_unsupported(&e) => {}
+            Err(e) => return Err(e).with_context(|| format!("cannot swap the new outputs into {shown}")),
+        }
+    }
+    let aside = PathBuf::from(format!("{}-old", staging.display()));
+    std::fs::rename(target, &aside)
+        .with_context(|| format!("cannot move the previous outputs in {shown} aside"))?;
+    if let Err(e) = std::fs::rename(staging, target) {
+        let _ = std::fs::rename(&aside, target);
+        return Err(e).with_context(|| format!("cannot move the new outputs into {shown}"));
+    }
+    Ok(aside)
 }
 
 /// The output folder, absolute with links resolved, after the checks that it can be swapped.
@@ -390,5 +397,106 @@ fn install_signal_handler() -> Result<()> {
     match failure {
         Some(e) => Err(e).context("cannot install the SIGINT/SIGTERM handler"),
         None => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn folder_with(dir: &Path, name: &str, files: &[(&str, &str)]) -> PathBuf {
+        let path = dir.join(name);
+        std::fs::create_dir(&path).unwrap();
+        for (file, text) in files {
+            std::fs::write(path.join(file), text).unwrap();
+        }
+        path
+    }
+
+    fn names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    /// Both ways of swapping put the new set in place and hand back the old one whole.
+    #[test]
+    fn exchange_and_rename_aside_swap_the_same_way() {
+        for try_exchange in [true, false] {
+            let dir = tempfile::tempdir().unwrap();
+            let target = folder_with(
+                dir.path(),
+                "out",
+                &[("summary.json", "old"), ("shape.png", "old")],
+            );
+            let staging = folder_with(dir.path(), ".out.scriber-1-0", &[("summary.json", "new")]);
+            let old = swap(&staging, &target, "out", try_exchange).unwrap();
+            assert_eq!(names(&target), ["summary.json"], "exchange {try_exchange}");
+            assert_eq!(
+                std::fs::read_to_string(target.join("summary.json")).unwrap(),
+                "new"
+            );
+            assert_eq!(names(&old), ["shape.png", "summary.json"]);
+            assert_eq!(std::fs::read_to_string(old.join("summary.json")).unwrap(), "old");
+            assert!(old
+                .file_name()
+                .unwrap()
+                .to_string_lossy()
+                .starts_with(".out.scriber-1-0"));
+        }
+    }
+
+    /// The user's files are linked into the new set, folders included; outputs are not, and
+    /// temporary files of earlier versions are dropped.
+    #[test]
+    fn only_the_users_files_are_carried_over() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = folder_with(
+            dir.path(),
+            "out",
+            &[
+                ("trajectory.csv", "old"),
+                ("notes.txt", "mine"),
+                (".scriber-abc.csv", "temp"),
+            ],
+        );
+        folder_with(&target, "sketches", &[("idea.txt", "a circle")]);
+        let staging = folder_with(dir.path(), "staging", &[("summary.json", "new")]);
+        carry_user_files(&target, &staging).unwrap();
+        assert_eq!(names(&staging), ["notes.txt", "sketches", "summary.json"]);
+        assert_eq!(
+            std::fs::read_to_string(staging.join("sketches/idea.txt")).unwrap(),
+            "a circle"
+        );
+        // A hard link: the same file, not a copy.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt;
+            let (a, b) = (
+                std::fs::metadata(target.join("notes.txt")).unwrap(),
+                std::fs::metadata(staging.join("notes.txt")).unwrap(),
+            );
+            assert_eq!((a.dev(), a.ino()), (b.dev(), b.ino()));
+        }
+    }
+
+    #[test]
+    fn leftovers_of_dead_processes_are_removed_and_live_ones_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        // A pid that cannot exist (above the kernel's pid_max of at most 2^22) and ours.
+        let dead = folder_with(
+            dir.path(),
+            ".out.scriber-999999999-00000000",
+            &[("trajectory.csv", "x")],
+        );
+        let ours = format!(".out.scriber-{}-00000000", std::process::id());
+        let alive = folder_with(dir.path(), &ours, &[]);
+        let other = folder_with(dir.path(), ".other.scriber-999999999-0", &[]);
+        let removed = remove_leftovers(dir.path(), ".out.scriber-");
+        assert_eq!(removed, std::slice::from_ref(&dead));
+        assert!(!dead.exists() && alive.exists() && other.exists());
     }
 }
