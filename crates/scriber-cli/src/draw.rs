@@ -7,7 +7,7 @@
 use crate::cli::DrawArgs;
 use crate::output::figures::FigureRecorder;
 use crate::output::{self, write_atomic, write_atomic_with};
-use anyhow::Result;
+use anyhow::{Context, Result};
 use scriber::task::redundancy::worst_joint_limit_margin;
 use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{simulate, Dynamics, Sample};
@@ -187,7 +187,10 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     write_atomic(&out.join("summary.json"), text.as_bytes())?;
 
     if !args.no_plots {
-        plots.write(&scenario, &out)?;
+        // The figures name their temporary files; say which folder they were for.
+        plots
+            .write(&scenario, &out)
+            .with_context(|| format!("cannot write the plots into {}", args.out.display()))?;
     }
     if let Some(report) = report {
         let page = report.finish(&scenario, &summary);

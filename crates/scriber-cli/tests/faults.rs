@@ -373,6 +373,35 @@ fn a_full_disk_leaves_the_previous_set() {
     );
 }
 
+/// The CSV and the summary fit, the plots do not: the disk fills after the first files of
+/// the new set were written, and still none of them replaces an old one.
+#[test]
+fn a_disk_that_fills_at_the_plots_leaves_the_previous_set() {
+    let Some(disk) = Tmpfs::mount("400k") else {
+        return;
+    };
+    let scenarios = temp_dir();
+    let out = disk.path().join("out");
+    let tiny = scenario(scenarios.path(), 10);
+    // About 60 kB; the plots are about 540 kB.
+    assert_success(&draw(&tiny, &out, &["--no-plots", "--no-report"]));
+    std::fs::write(out.join("notes.txt"), "my notes\n").unwrap();
+    let before = read_tree(&out);
+    let run = draw(&tiny, &out, &["--no-report"]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("No space left on device"), "says why:\n{stderr}");
+    assert!(
+        stderr.contains(&format!("cannot write the plots into {}", out.display())),
+        "says where:\n{stderr}"
+    );
+    assert_eq!(read_tree(&out), before, "the previous set, byte for byte");
+    assert!(
+        staging_folders(disk.path()).is_empty(),
+        "no temporary folder left"
+    );
+}
+
 #[test]
 fn a_read_only_folder_is_named_and_left_as_it_was() {
     let Some(disk) = Tmpfs::mount("1m") else {
