@@ -9,8 +9,10 @@
 //!   exist (the old set is whole beside it, under the staging name).
 //! - The user's own files in the output folder (every name a draw run does not write, see
 //!   [`OUTPUT_NAMES`]) are carried into the staging folder as hard links (folders are
-//!   recreated, their files linked) just before the swap, so they are in the output folder
-//!   before and after it. Files a previous run wrote and this one does not (plots under
+//!   recreated with their owner and permissions, not their timestamps; their files linked)
+//!   just before the swap, so they are in the output folder before and after it. A file that
+//!   cannot be linked (on another filesystem mounted inside the output folder, say) fails
+//!   the run with the previous set in place. Files a previous run wrote and this one does not (plots under
 //!   `--no-plots`, the CSV under `--no-csv`) go with the previous set.
 //! - A run that fails (bad input, a full disk, an unwritable file) or is interrupted
 //!   (SIGINT, SIGTERM) removes its staging folder and leaves the previous set as it was. A run
@@ -315,6 +317,16 @@ fn link_tree(from: &Path, to: &Path) -> std::io::Result<()> {
         for entry in std::fs::read_dir(from)? {
             let entry = entry?;
             link_tree(&entry.path(), &to.join(entry.file_name()))?;
+        }
+        // The recreated folder keeps its owner (when run as root) and permissions.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::MetadataExt;
+            if let Err(e) = std::os::unix::fs::chown(to, Some(meta.uid()), Some(meta.gid())) {
+                if e.kind() != std::io::ErrorKind::PermissionDenied {
+                    return Err(e);
+                }
+            }
         }
         std::fs::set_permissions(to, meta.permissions())
     } else {
