@@ -24,14 +24,62 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(err) => {
-            let mut message = format!("error: {err}");
-            for cause in err.chain().skip(1) {
-                message.push_str(&format!(": {cause}"));
-            }
-            eprintln!("{message}");
+            eprintln!("{}", report(err.chain().map(|cause| cause.to_string())));
             ExitCode::from(2)
         }
     }
+}
+
+/// The longest line printed for an error, characters; longer ones are cut.
+const MAX_LINE_CHARS: usize = 300;
+/// The most printed for an error, bytes; the rest is cut.
+const MAX_REPORT_BYTES: usize = 4096;
+
+/// An error for the terminal, from the `Display` of each error of its chain: `error: ...`
+/// then `  caused by: ...` a cause a line. scriber's errors end their message with their
+/// cause's (so `to_string()` is complete), which is stripped here to print each once. Lines
+/// longer than [`MAX_LINE_CHARS`] and reports longer than [`MAX_REPORT_BYTES`] are cut, the
+/// last defence against a message that quotes a pathological input.
+fn report(chain: impl Iterator<Item = String>) -> String {
+    let messages: Vec<String> = chain.collect();
+    let mut parts: Vec<&str> = Vec::new();
+    for (i, message) in messages.iter().enumerate() {
+        let own = match messages.get(i + 1) {
+            // A wrapper that says nothing more than its cause.
+            Some(cause) if cause == message => continue,
+            Some(cause) => message
+                .strip_suffix(cause.as_str())
+                .and_then(|m| m.strip_suffix(": "))
+                .unwrap_or(message),
+            None => message,
+        };
+        parts.push(own);
+    }
+    let mut report = String::new();
+    for (i, part) in parts.iter().enumerate() {
+        let prefix = if i == 0 { "error: " } else { "\n  caused by: " };
+        report.push_str(prefix);
+        report.push_str(&part.lines().map(cut_line).collect::<Vec<_>>().join("\n"));
+    }
+    if report.len() > MAX_REPORT_BYTES {
+        let mut end = MAX_REPORT_BYTES;
+        while !report.is_char_boundary(end) {
+            end -= 1;
+        }
+        let cut = report.len() - end;
+        report.truncate(end);
+        report.push_str(&format!("... ({cut} more bytes not shown)"));
+    }
+    report
+}
+
+fn cut_line(line: &str) -> String {
+    let count = line.chars().count();
+    if count <= MAX_LINE_CHARS {
+        return line.to_string();
+    }
+    let kept: String = line.chars().take(MAX_LINE_CHARS).collect();
+    format!("{kept}... ({} more characters not shown)", count - MAX_LINE_CHARS)
 }
 
 /// Lets `scriber ... | head` end quietly, as command-line tools do, instead of failing on a
@@ -41,5 +89,59 @@ fn reset_sigpipe() {
     // SAFETY: restoring the default disposition of SIGPIPE before any thread starts.
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn chain(messages: &[&str]) -> String {
+        report(messages.iter().map(|m| m.to_string()))
+    }
+
+    #[test]
+    fn each_cause_prints_once_on_its_own_line() {
+        let printed = chain(&[
+            "s.toml:1:9: robot = \"arm.toml\": arm.toml: joint 2: `mass` must be > 0",
+            "arm.toml: joint 2: `mass` must be > 0",
+            "joint 2: `mass` must be > 0",
+        ]);
+        assert_eq!(
+            printed,
+            "error: s.toml:1:9: robot = \"arm.toml\"\n  caused by: arm.toml\n  caused by: joint 2: `mass` must be > 0"
+        );
+        // Context that does not repeat its cause, and a wrapper equal to its cause.
+        let printed = chain(&[
+            "cannot write out/summary.json",
+            "Permission denied",
+            "Permission denied",
+        ]);
+        assert_eq!(
+            printed,
+            "error: cannot write out/summary.json\n  caused by: Permission denied"
+        );
+    }
+
+    #[test]
+    fn multi_line_messages_keep_their_lines() {
+        let message = "s.toml:2:5: oops\n  |\n2 | a = = 1\n  |     ^";
+        assert_eq!(chain(&[message]), format!("error: {message}"));
+    }
+
+    #[test]
+    fn pathological_messages_are_cut() {
+        let long = "x".repeat(200_000);
+        let printed = chain(&[&long]);
+        assert!(printed.len() < MAX_LINE_CHARS + 100, "{}", printed.len());
+        assert!(
+            printed.ends_with("... (199700 more characters not shown)"),
+            "{printed}"
+        );
+        let many: String = (0..1000).map(|i| format!("line {i}\n")).collect();
+        let printed = chain(&[&many]);
+        assert!(printed.len() <= MAX_REPORT_BYTES + 40, "{}", printed.len());
+        assert!(printed.ends_with("more bytes not shown)"), "{printed}");
+        assert!(printed.lines().all(|l| l.chars().count() <= MAX_LINE_CHARS + 50));
     }
 }

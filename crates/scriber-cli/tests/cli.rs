@@ -113,8 +113,9 @@ fn assert_success(output: &Output) {
     );
 }
 
-/// Bad input: exit status 2, one line `error: ...` on stderr that contains every needle,
-/// nothing on stdout, no panic.
+/// Bad input: exit status 2, `error: ...` on stderr that contains every needle, nothing on
+/// stdout, no panic. The message is one line, then a line per cause (`  caused by: ...`)
+/// and, for a TOML error, the snippet under it (`  --> line L, column C`, `  |`, `L | ...`).
 fn assert_input_error(output: &Output, needles: &[&str]) {
     let stderr = stderr_of(output);
     assert_no_panic(output);
@@ -132,11 +133,20 @@ fn assert_input_error(output: &Output, needles: &[&str]) {
         stderr.starts_with("error: "),
         "stderr should start with `error: `:\n{stderr}"
     );
-    assert_eq!(
-        stderr.trim_end().lines().count(),
-        1,
-        "the message should be one line:\n{stderr}"
-    );
+    let snippet_line = |line: &str| {
+        let gutter = line.trim_start();
+        gutter.starts_with("--> line ")
+            || gutter.starts_with('|')
+            || gutter
+                .split_once(" | ")
+                .is_some_and(|(number, _)| number.parse::<usize>().is_ok())
+    };
+    for line in stderr.trim_end().lines().skip(1) {
+        assert!(
+            line.starts_with("  caused by: ") || snippet_line(line),
+            "after the first, each line should be a cause or a snippet line, not {line:?}:\n{stderr}"
+        );
+    }
     for needle in needles {
         assert!(
             stderr.contains(needle),
@@ -1201,9 +1211,18 @@ fn strict_with_json_still_names_the_broken_rating_on_stderr() {
 fn bad_scenario_files_fail_with_status_2_naming_file_and_field_and_write_nothing() {
     let missing = path_arg(&fixture("bad/does-not-exist.toml"));
     let cases: Vec<(String, Vec<&str>)> = [
-        ("bad/unknown-key.toml", vec!["frcition", "line 4"]),
-        ("bad/misspelt-shape.toml", vec!["cirlce", "line 3", "circle"]),
-        ("bad/negative-radius.toml", vec!["drawing[0].radius", "-0.05"]),
+        (
+            "bad/unknown-key.toml",
+            vec!["unknown-key.toml:4:1: contact.frcition", "line 4"],
+        ),
+        (
+            "bad/misspelt-shape.toml",
+            vec!["cirlce", "line 3", "circle", "drawing.shapes[0].shape"],
+        ),
+        (
+            "bad/negative-radius.toml",
+            vec!["drawing.shapes[0].radius", "-0.05"],
+        ),
         ("bad/negative-force.toml", vec!["contact.force", "-5"]),
         (
             "bad/start-joints-count.toml",

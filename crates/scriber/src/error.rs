@@ -1,3 +1,20 @@
+//! Errors: one top-level [`Error`] that callers match on, wrapping one structured error per
+//! area of the library: reading files ([`ReadError`]), TOML documents ([`TomlError`]), robot
+//! files ([`RobotFileError`]) and scenarios ([`ScenarioError`]).
+//!
+//! Two rules hold for every error here, so both ways of printing one work:
+//! - its `Display` is complete: `to_string()` tells the whole story, from the scenario key
+//!   down to the I/O cause, joined by `": "`;
+//! - [`std::error::Error::source`] walks the same story as structured values (a scenario's
+//!   `robot` key, then the robot file, then the joint and field), and a level that has a
+//!   source ends its `Display` with `": "` and the source's `Display`, so a reporter that
+//!   prints one cause a line can strip that suffix (the `scriber` command does).
+//!
+//! See `docs/errors.md` for the catalogue of messages.
+
+use std::fmt;
+use std::path::PathBuf;
+
 /// Everything that can go wrong in scriber's library, with the data a caller needs to say
 /// what and where.
 ///
@@ -75,7 +92,7 @@ pub enum Error {
     /// A scenario (drawing task) is invalid; `field` is the TOML path of the culprit.
     #[error("{field}: {problem}")]
     InvalidScenario {
-        /// Dotted path of the field, e.g. `drawing[2].radius`.
+        /// Dotted path of the field, e.g. `drawing.shapes[2].radius`.
         field: String,
         /// What was expected.
         problem: String,
@@ -83,6 +100,244 @@ pub enum Error {
     /// A numeric procedure did not converge (inverse kinematics, for example).
     #[error("{0}")]
     NoSolution(String),
+    /// An input file could not be read: missing, not a regular file, too large, not text.
+    #[error(transparent)]
+    Read(#[from] ReadError),
+    /// A TOML document (scenario or robot file) is not valid TOML, has a value of the wrong
+    /// type, or an unknown or missing key.
+    #[error(transparent)]
+    Toml(#[from] Box<TomlError>),
+    /// A robot file's content is invalid (a joint's mass, the tool, ...).
+    #[error(transparent)]
+    RobotFile(#[from] RobotFileError),
+    /// A scenario file's key has a bad value, or a file it names is bad.
+    #[error(transparent)]
+    Scenario(#[from] Box<ScenarioError>),
+}
+
+/// A place in a text file: 1-based line and column (the column counts characters).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Location {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column, in characters.
+    pub column: usize,
+}
+
+impl Location {
+    /// The location of byte `offset` in `text` (clamped to the text).
+    pub fn of_offset(text: &str, offset: usize) -> Location {
+        let mut offset = offset.min(text.len());
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let before = &text[..offset];
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        Location {
+            line: before.matches('\n').count() + 1,
+            column: before[line_start..].chars().count() + 1,
+        }
+    }
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}", self.line, self.column)
+    }
+}
+
+/// Why a file could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadFailure {
+    /// The operating system refused (missing file, no permission, I/O error).
+    #[error("{0}")]
+    Io(#[source] std::io::Error),
+    /// A directory, FIFO, device or socket.
+    #[error("it is {0}, not a regular file")]
+    NotRegularFile(&'static str),
+    /// Larger than the bound for its kind of file.
+    #[error("the file is larger than the limit for {what}s, {limit}", limit = crate::io::describe_size(*.limit_bytes))]
+    TooLarge {
+        /// The kind of file, as in [`ReadError::what`].
+        what: String,
+        /// The bound, bytes.
+        limit_bytes: u64,
+    },
+    /// Not UTF-8 text.
+    #[error("not UTF-8 text (invalid byte at offset {offset})")]
+    NotUtf8 {
+        /// Byte offset of the first invalid byte.
+        offset: usize,
+    },
+}
+
+/// A file that could not be read, and why.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: cannot read the {what}: {failure}", .path.display())]
+pub struct ReadError {
+    /// The path as given.
+    pub path: PathBuf,
+    /// The kind of file (`scenario`, `robot file`, `URDF file`, `SVG file`).
+    pub what: String,
+    /// Why.
+    #[source]
+    pub failure: ReadFailure,
+}
+
+/// A TOML document that does not parse into the expected structure: a syntax error, a value
+/// of the wrong type, an unknown or missing key.
+///
+/// Its `Display` is `FILE:LINE:COL: KEY: MESSAGE` followed by the source line and a caret
+/// line under the culprit.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TomlError {
+    /// Path of the file, or `built-in NAME`.
+    pub source_name: String,
+    /// Where, when known.
+    pub location: Option<Location>,
+    /// The dotted key path as written in the file (`contact.frcition`,
+    /// `drawing.shapes[2].shape`), when the culprit is inside a key.
+    pub key: Option<String>,
+    /// The TOML parser's message, one line.
+    pub message: String,
+    /// The source line and a caret line under the culprit (no trailing newline), when known.
+    pub snippet: Option<String>,
+}
+
+impl std::error::Error for TomlError {}
+
+impl fmt::Display for TomlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.source_name)?;
+        if let Some(location) = self.location {
+            write!(f, ":{location}")?;
+        }
+        if let Some(key) = &self.key {
+            write!(f, ": {key}")?;
+        }
+        write!(f, ": {}", self.message)?;
+        if let Some(snippet) = &self.snippet {
+            write!(f, "\n{snippet}")?;
+        }
+        Ok(())
+    }
+}
+
+/// A robot file whose content is invalid: the file's name, and the model's error as its
+/// source (a joint's field, the tool, the gravity, ...).
+#[derive(Debug)]
+pub struct RobotFileError {
+    /// Path of the file, or `built-in NAME`.
+    pub source_name: String,
+    /// What is wrong in it.
+    pub source: Box<Error>,
+}
+
+impl fmt::Display for RobotFileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.source_name, self.source)
+    }
+}
+
+impl std::error::Error for RobotFileError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        // The error itself, not its box, so that callers can downcast it to `Error`.
+        Some(self.source.as_ref())
+    }
+}
+
+/// A scenario key with a bad value, or a file named by a key that is bad.
+///
+/// Its `Display` is `FILE:LINE:COL: KEY: PROBLEM`, or `FILE:LINE:COL: KEY = VALUE: CAUSE`
+/// when a file the key names is at fault (`robot = "arm.toml": arm.toml: joint 2: ...`).
+/// For a key that the file does not set (its default is at fault), the location is that of
+/// its table, and `(not set)` follows the key.
+#[derive(Debug)]
+pub struct ScenarioError {
+    /// Path of the scenario file.
+    pub source_name: String,
+    /// The dotted key path as the file writes it (`drawing.shapes[2].radius`,
+    /// `timing.segment_duration`); a table (`timing`) for a problem of several keys.
+    pub key: String,
+    /// Where the key is in the file; for a key the file does not set, its table (or none).
+    pub location: Option<Location>,
+    /// `false` when the file does not set the key, so the default value is at fault.
+    pub key_in_file: bool,
+    /// The key's value as written, when the cause is in the file it names.
+    pub value: Option<String>,
+    /// What is wrong or expected (empty when `source` says it all).
+    pub problem: String,
+    /// The error of a file the key names (robot file, URDF, SVG, ...).
+    pub source: Option<Box<Error>>,
+}
+
+impl ScenarioError {
+    /// A problem of `key`, not yet placed in a file ([`Scenario::from_str`] places it).
+    ///
+    /// [`Scenario::from_str`]: crate::task::scenario::Scenario::from_str
+    pub fn new(key: impl Into<String>, problem: impl Into<String>) -> ScenarioError {
+        ScenarioError {
+            source_name: String::new(),
+            key: key.into(),
+            location: None,
+            key_in_file: true,
+            value: None,
+            problem: problem.into(),
+            source: None,
+        }
+    }
+}
+
+impl Error {
+    /// The error `source` of a file that the scenario key `key` names, `value` being the
+    /// key's value as written (`robot`, `"arm.toml"`).
+    pub fn in_named_file(key: impl Into<String>, value: impl Into<String>, source: Error) -> Error {
+        Error::Scenario(Box::new(ScenarioError {
+            value: Some(value.into()),
+            source: Some(Box::new(source)),
+            ..ScenarioError::new(key, "")
+        }))
+    }
+}
+
+impl std::error::Error for ScenarioError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.source
+            .as_deref()
+            .map(|e| e as &(dyn std::error::Error + 'static))
+    }
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // Not yet placed in a file (outside `Scenario::from_str`): no leading ": ".
+        let mut separator = "";
+        if !self.source_name.is_empty() {
+            write!(f, "{}", self.source_name)?;
+            if let Some(location) = self.location {
+                write!(f, ":{location}")?;
+            }
+            separator = ": ";
+        }
+        if !self.key.is_empty() {
+            write!(f, "{separator}{}", self.key)?;
+            if !self.key_in_file {
+                write!(f, " (not set)")?;
+            }
+            separator = ": ";
+        }
+        if let Some(value) = &self.value {
+            write!(f, " = {value}")?;
+        }
+        if !self.problem.is_empty() {
+            write!(f, "{separator}{}", self.problem)?;
+            separator = ": ";
+        }
+        if let Some(source) = &self.source {
+            write!(f, "{separator}{source}")?;
+        }
+        Ok(())
+    }
 }
 
 /// `Result` with scriber's [`Error`].

@@ -12,7 +12,7 @@
 //! | scenario, robot file (TOML) | [`MAX_SCENARIO_BYTES`], [`MAX_ROBOT_FILE_BYTES`]: 16 MiB |
 //! | URDF, SVG | [`MAX_URDF_BYTES`], [`MAX_SVG_BYTES`]: 64 MiB |
 
-use crate::error::{Error, Result};
+use crate::error::{ReadError, ReadFailure, Result};
 use std::io::Read;
 use std::path::Path;
 
@@ -30,42 +30,38 @@ pub const MAX_SVG_BYTES: u64 = 64 << 20;
 /// `what` names the kind of file in errors (`scenario`, `robot file`, ...).
 ///
 /// # Errors
-/// [`Error::Parse`] naming the path when the file cannot be opened or read, is not a regular
-/// file (saying what it is), or is larger than `max_bytes` (saying the limit).
+/// [`Error::Read`](crate::Error::Read) naming the path when the file cannot be opened or
+/// read, is not a regular file (saying what it is), or is larger than `max_bytes` (saying the
+/// limit).
 pub fn read_file_bytes(path: &Path, what: &str, max_bytes: u64) -> Result<Vec<u8>> {
-    let fail = |message: String| Error::Parse {
-        source_name: path.display().to_string(),
-        message: format!("cannot read the {what}: {message}"),
+    let refuse = |failure: ReadFailure| ReadError {
+        path: path.to_path_buf(),
+        what: what.to_string(),
+        failure,
     };
+    let fail = |e: std::io::Error| refuse(ReadFailure::Io(e));
     // Checked before opening: opening a FIFO for reading blocks until a writer comes.
-    let kind = std::fs::metadata(path)
-        .map_err(|e| fail(e.to_string()))?
-        .file_type();
+    let kind = std::fs::metadata(path).map_err(fail)?.file_type();
     if !kind.is_file() {
-        return Err(fail(format!(
-            "it is {}, not a regular file",
-            describe_file_type(kind)
-        )));
+        return Err(refuse(ReadFailure::NotRegularFile(describe_file_type(kind))).into());
     }
-    let mut file = std::fs::File::open(path).map_err(|e| fail(e.to_string()))?;
+    let mut file = std::fs::File::open(path).map_err(fail)?;
     // Again on the opened file, in case the path was replaced in between.
-    let kind = file.metadata().map_err(|e| fail(e.to_string()))?.file_type();
+    let kind = file.metadata().map_err(fail)?.file_type();
     if !kind.is_file() {
-        return Err(fail(format!(
-            "it is {}, not a regular file",
-            describe_file_type(kind)
-        )));
+        return Err(refuse(ReadFailure::NotRegularFile(describe_file_type(kind))).into());
     }
     let mut bytes = Vec::new();
     file.by_ref()
         .take(max_bytes.saturating_add(1))
         .read_to_end(&mut bytes)
-        .map_err(|e| fail(e.to_string()))?;
+        .map_err(fail)?;
     if bytes.len() as u64 > max_bytes {
-        return Err(fail(format!(
-            "the file is larger than the limit for {what}s, {}",
-            describe_size(max_bytes)
-        )));
+        return Err(refuse(ReadFailure::TooLarge {
+            what: what.to_string(),
+            limit_bytes: max_bytes,
+        })
+        .into());
     }
     Ok(bytes)
 }
@@ -74,15 +70,19 @@ pub fn read_file_bytes(path: &Path, what: &str, max_bytes: u64) -> Result<Vec<u8
 /// [`read_file_bytes`].
 ///
 /// # Errors
-/// As [`read_file_bytes`], and [`Error::Parse`] when the file is not UTF-8 text.
+/// As [`read_file_bytes`], and [`Error::Read`](crate::Error::Read) when the file is not
+/// UTF-8 text.
 pub fn read_text_file(path: &Path, what: &str, max_bytes: u64) -> Result<String> {
     let bytes = read_file_bytes(path, what, max_bytes)?;
-    String::from_utf8(bytes).map_err(|e| Error::Parse {
-        source_name: path.display().to_string(),
-        message: format!(
-            "cannot read the {what}: not UTF-8 text (invalid byte at offset {})",
-            e.utf8_error().valid_up_to()
-        ),
+    String::from_utf8(bytes).map_err(|e| {
+        ReadError {
+            path: path.to_path_buf(),
+            what: what.to_string(),
+            failure: ReadFailure::NotUtf8 {
+                offset: e.utf8_error().valid_up_to(),
+            },
+        }
+        .into()
     })
 }
 

@@ -51,12 +51,13 @@
 #![warn(missing_docs)]
 
 pub mod algorithm;
-mod error;
+pub mod error;
 pub mod io;
 pub mod math;
 pub mod model;
 pub mod spatial;
 pub mod task;
+pub mod toml_location;
 
 pub use error::Error;
 pub use model::{catalog, Data, JointKind, Model};

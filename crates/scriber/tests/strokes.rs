@@ -329,5 +329,8 @@ fn text_and_svg_shapes_give_their_strokes() {
     let err = Scenario::from_str(&missing, "shapes.toml", &examples, "shapes")
         .unwrap_err()
         .to_string();
-    assert!(err.contains("drawing[1]") && err.contains("no-such.svg"), "{err}");
+    assert!(
+        err.contains("drawing.shapes[1].file") && err.contains("no-such.svg"),
+        "{err}"
+    );
 }

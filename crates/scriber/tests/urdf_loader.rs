@@ -637,7 +637,7 @@ fn non_finite_and_non_physical_numbers_are_refused() {
 #[test]
 fn unreadable_files_name_the_path() {
     let err = urdf::load(std::path::Path::new("/no/such/arm.urdf"), None).unwrap_err();
-    assert!(matches!(err, Error::Parse { .. }));
+    assert!(matches!(err, Error::Read(_)));
     assert!(err.to_string().contains("/no/such/arm.urdf"), "{err}");
     let err = urdf::model_from_str("<robot name=\"x\"><link", "broken.urdf", None).unwrap_err();
     assert!(err.to_string().starts_with("broken.urdf: "), "{err}");

@@ -59,10 +59,7 @@ fn default_gravity() -> [f64; 3] {
 }
 
 fn read(text: &str, source_name: &str) -> Result<RobotFile> {
-    toml::from_str(text).map_err(|e| Error::Parse {
-        source_name: source_name.to_string(),
-        message: e.to_string().trim_end().replace('\n', " "),
-    })
+    toml::from_str(text).map_err(|e| crate::toml_location::toml_error(text, source_name, &e))
 }
 
 impl RobotFile {
@@ -84,7 +81,7 @@ impl RobotFile {
 /// only; [`model_from_str`] applies it.
 ///
 /// # Errors
-/// [`Error::Parse`] with the line and column of a syntax error, a missing or unknown key.
+/// [`Error::Toml`] with the line and column of a syntax error, a missing or unknown key.
 pub fn parse(text: &str, source_name: &str) -> Result<DhRobot> {
     Ok(read(text, source_name)?.split().0)
 }
@@ -94,7 +91,8 @@ pub fn parse(text: &str, source_name: &str) -> Result<DhRobot> {
 /// prefixed with `source_name`.
 ///
 /// # Errors
-/// [`Error::Parse`] for a bad file, naming the source (and for `home`, the joint).
+/// [`Error::Toml`] for a file that is not a robot file, [`Error::RobotFile`] naming the source
+/// for an invalid model (with the model's error as its source; for `home`, the joint).
 pub fn model_from_str(text: &str, source_name: &str) -> Result<Model> {
     let (robot, home, home_deg) = read(text, source_name)?.split();
     let home = match (home, home_deg) {
@@ -122,18 +120,18 @@ pub fn model_from_str(text: &str, source_name: &str) -> Result<Model> {
         None => Ok(model),
     });
     model.map_err(|e| match e {
-        Error::Parse { .. } => e,
-        other => Error::Parse {
+        Error::Parse { .. } | Error::Toml(_) | Error::Read(_) => e,
+        other => Error::RobotFile(crate::error::RobotFileError {
             source_name: source_name.to_string(),
-            message: other.to_string(),
-        },
+            source: Box::new(other),
+        }),
     })
 }
 
 /// Reads a robot file from disk and compiles it.
 ///
 /// # Errors
-/// [`Error::Parse`] naming the path when it cannot be read, parsed or validated.
+/// [`Error::Read`] when it cannot be read, and the errors of [`model_from_str`].
 pub fn load(path: &Path) -> Result<Model> {
     let name = path.display().to_string();
     let text = crate::io::read_text_file(path, "robot file", crate::io::MAX_ROBOT_FILE_BYTES)?;

@@ -414,9 +414,12 @@ impl Shape {
                     center: *center,
                     tolerance: *tolerance,
                 };
-                let polylines = svg_strokes(file, &options).map_err(|e| Error::InvalidScenario {
-                    field: field.to_string(),
-                    problem: e.to_string(),
+                let polylines = svg_strokes(file, &options).map_err(|e| {
+                    Error::in_named_file(
+                        format!("{field}.file"),
+                        format!("{:?}", file.display().to_string()),
+                        e,
+                    )
                 })?;
                 Ok(polyline_strokes(&polylines))
             }
@@ -445,7 +448,7 @@ impl Shape {
 
     /// The shape's segments, in drawing coordinates, as one sequence (several strokes of an
     /// `svg` or `text` shape are concatenated). `field` names the shape in errors
-    /// (e.g. `drawing[2]`).
+    /// (e.g. `drawing.shapes[2]`).
     ///
     /// # Errors
     /// [`Error::InvalidScenario`] for a non-positive radius or size, fewer than 2 points,
@@ -661,7 +664,7 @@ impl Path {
     /// [`CONNECT_TOLERANCE`]) continue a stroke, the others start a new one.
     ///
     /// # Errors
-    /// [`Error::InvalidScenario`] naming `drawing[i]` for a bad shape, or `drawing` for a
+    /// [`Error::InvalidScenario`] naming `drawing.shapes[i]` for a bad shape, or `drawing` for a
     /// drawing with no shape or no length.
     pub fn strokes_from_shapes(shapes: &[Shape], origin: Point2, scale: f64) -> Result<Vec<Vec<Segment>>> {
         positive("drawing.scale".into(), scale, "the scale")?;
@@ -673,7 +676,7 @@ impl Path {
         }
         let mut strokes: Vec<Vec<Segment>> = Vec::new();
         for (i, shape) in shapes.iter().enumerate() {
-            let field = format!("drawing[{i}]");
+            let field = format!("drawing.shapes[{i}]");
             for stroke in shape.strokes(&field)? {
                 let placed: Vec<Segment> = stroke
                     .iter()

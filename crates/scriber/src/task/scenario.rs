@@ -87,7 +87,7 @@ use super::timing::{Schedule, Timing, TravelTiming};
 use super::Wall;
 use crate::algorithm;
 use crate::catalog;
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, ScenarioError};
 use crate::math::Vec3;
 use crate::model::{Data, JointKind, Model};
 use serde::Deserialize;
@@ -281,7 +281,7 @@ impl Scenario {
     /// Reads a scenario file. Robot files named in it are looked up relative to its folder.
     ///
     /// # Errors
-    /// [`Error::Parse`] naming the file, with the field and what was expected.
+    /// [`Error::Read`] when the file cannot be read, and the errors of [`Scenario::from_str`].
     pub fn load(path: &FsPath) -> Result<Scenario> {
         let name = path.display().to_string();
         let text = crate::io::read_text_file(path, "scenario", crate::io::MAX_SCENARIO_BYTES)?;
@@ -296,21 +296,45 @@ impl Scenario {
     /// Parses a scenario's text; `source_name` prefixes errors, `base` resolves robot files.
     ///
     /// # Errors
-    /// [`Error::Parse`] naming `source_name`, the field and what was expected.
+    /// [`Error::Toml`] for a syntax error, a value of the wrong type or an unknown key, with
+    /// the dotted key path, line and column; [`Error::Scenario`] for a bad value, with the
+    /// key path as written (`drawing.shapes[2].radius`), the line and column of its value
+    /// (of its table, for a key left to its default) and, for a bad robot, URDF or SVG file
+    /// that a key names, that file's error as its [`source`](std::error::Error::source).
     pub fn from_str(text: &str, source_name: &str, base: &FsPath, default_name: &str) -> Result<Scenario> {
-        let wrap = |e: Error| match e {
-            Error::Parse { .. } => e,
-            other => Error::Parse {
-                source_name: source_name.to_string(),
-                message: other.to_string(),
-            },
-        };
-        let file: ScenarioFile = toml::from_str(text).map_err(|e| Error::Parse {
-            source_name: source_name.to_string(),
-            message: e.to_string().trim_end().replace('\n', " "),
-        })?;
-        build(file, base, default_name).map_err(wrap)
+        let file: ScenarioFile =
+            toml::from_str(text).map_err(|e| crate::toml_location::toml_error(text, source_name, &e))?;
+        build(file, base, default_name).map_err(|e| placed_in_file(e, text, source_name))
     }
+}
+
+/// `error` as a [`ScenarioError`] of the file `source_name` (whose text is `text`): the key
+/// it names, found in the text for its line and column.
+fn placed_in_file(error: Error, text: &str, source_name: &str) -> Error {
+    let mut error = match error {
+        Error::Scenario(error) => *error,
+        Error::InvalidScenario { field, problem } => ScenarioError::new(field, problem),
+        Error::Dimension {
+            what,
+            expected,
+            found,
+        } => ScenarioError::new(what, format!("expected {expected} values, got {found}")),
+        Error::InvalidTool { field, problem } => ScenarioError::new(format!("tool.{field}"), problem),
+        other => ScenarioError {
+            source: Some(Box::new(other)),
+            ..ScenarioError::new("", "")
+        },
+    };
+    error.source_name = source_name.to_string();
+    if !error.key.is_empty() {
+        let found = crate::toml_location::Document::parse(text).and_then(|d| d.locate(&error.key));
+        error.location = found.map(|f| f.location);
+        // A key that is not a plain path (none today) is not called a default.
+        error.key_in_file = found.map_or(crate::toml_location::parse_path(&error.key).is_none(), |f| {
+            f.in_file
+        });
+    }
+    Error::Scenario(Box::new(error))
 }
 
 fn load_robot(name: &str, tip: Option<&str>, base: &FsPath) -> Result<Model> {
@@ -330,17 +354,29 @@ fn load_robot(name: &str, tip: Option<&str>, base: &FsPath) -> Result<Model> {
 
 /// The robot with the scenario's tool and link radii, and the notes its loading left.
 fn robot(file: &ScenarioFile, base: &FsPath) -> Result<Model> {
-    let mut model = load_robot(
-        file.robot.as_deref().unwrap_or("ur3-report"),
-        file.tip.as_deref(),
-        base,
-    )?;
+    let name = file.robot.as_deref().unwrap_or("ur3-report");
+    let mut model = load_robot(name, file.tip.as_deref(), base).map_err(|e| match e {
+        Error::InvalidScenario { .. } => e,
+        Error::InvalidModel {
+            field: "tip",
+            problem,
+        } => invalid("tip", problem),
+        // The robot file's own error, under the key that names it.
+        other => Error::in_named_file("robot", format!("{name:?}"), other),
+    })?;
     if let Some(tool) = &file.tool {
         // Placed in the frame of the robot's TCP; com and inertia in the tool frame.
         model = model.with_tool(tool)?;
     }
     if let Some(radii) = &file.wall.link_radii {
-        model = model.with_link_radii(radii, "wall.link_radii")?;
+        model = model
+            .with_link_radii(radii, "wall.link_radii")
+            .map_err(|e| match e {
+                Error::InvalidModel { problem, .. } => {
+                    invalid("wall.link_radii", problem.replace("(wall.link_radii) ", ""))
+                }
+                other => other,
+            })?;
     }
     Ok(model)
 }
@@ -610,7 +646,12 @@ fn start_joints(model: &Model, start: &StartFile) -> Result<Vec<f64>> {
         }
     };
     if q.iter().any(|v| !v.is_finite()) {
-        return Err(invalid("start.joints", "must be finite numbers"));
+        let field = if start.joints_deg.is_some() {
+            "start.joints_deg"
+        } else {
+            "start.joints"
+        };
+        return Err(invalid(field, "must be finite numbers"));
     }
     Ok(q)
 }
@@ -802,7 +843,7 @@ mod tests {
         let err = parse("[[drawing.shapes]]\nshape = \"circle\"\nradius = 0.0\n")
             .unwrap_err()
             .to_string();
-        assert!(err.contains("drawing[0].radius"), "{err}");
+        assert!(err.contains("drawing.shapes[0].radius"), "{err}");
         let err = parse("robot = \"no-such-arm\"\n").unwrap_err().to_string();
         assert!(err.contains("no-such-arm"), "{err}");
         let err = parse("[start]\njoints = [0.0, 1.0]\n").unwrap_err().to_string();
