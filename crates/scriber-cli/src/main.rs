@@ -1,7 +1,8 @@
 //! `scriber`: joint motion and joint torques for a robot arm that draws on a wall.
 //!
 //! A thin program over the `scriber` library: it parses arguments, reads and writes files,
-//! prints, and picks the exit status (0 success, 1 a `--strict` check failed, 2 bad input).
+//! prints, and picks the exit status (0 success, 1 a `--strict` check failed, 2 bad input or
+//! an I/O failure; see `docs/errors.md`).
 
 mod cli;
 mod draw;
@@ -37,12 +38,13 @@ const MAX_REPORT_BYTES: usize = 4096;
 
 /// An error for the terminal, from the `Display` of each error of its chain: `error: ...`
 /// then `  caused by: ...` a cause a line. scriber's errors end their message with their
-/// cause's (so `to_string()` is complete), which is stripped here to print each once. Lines
+/// cause's (so `to_string()` is complete), which is stripped here to print each once; a
+/// level that is only a file name stays on the line of its cause. Lines
 /// longer than [`MAX_LINE_CHARS`] and reports longer than [`MAX_REPORT_BYTES`] are cut, the
 /// last defence against a message that quotes a pathological input.
 fn report(chain: impl Iterator<Item = String>) -> String {
     let messages: Vec<String> = chain.collect();
-    let mut parts: Vec<&str> = Vec::new();
+    let mut parts: Vec<String> = Vec::new();
     for (i, message) in messages.iter().enumerate() {
         let own = match messages.get(i + 1) {
             // A wrapper that says nothing more than its cause.
@@ -53,7 +55,14 @@ fn report(chain: impl Iterator<Item = String>) -> String {
                 .unwrap_or(message),
             None => message,
         };
-        parts.push(own);
+        match parts.last_mut() {
+            // A level that only names a file (a robot file over its joint's error) reads
+            // best on one line with its cause.
+            Some(previous) if !previous.contains(char::is_whitespace) => {
+                *previous = format!("{previous}: {own}")
+            }
+            _ => parts.push(own.to_string()),
+        }
     }
     let mut report = String::new();
     for (i, part) in parts.iter().enumerate() {
@@ -109,7 +118,7 @@ mod tests {
         ]);
         assert_eq!(
             printed,
-            "error: s.toml:1:9: robot = \"arm.toml\"\n  caused by: arm.toml\n  caused by: joint 2: `mass` must be > 0"
+            "error: s.toml:1:9: robot = \"arm.toml\"\n  caused by: arm.toml: joint 2: `mass` must be > 0"
         );
         // Context that does not repeat its cause, and a wrapper equal to its cause.
         let printed = chain(&[
