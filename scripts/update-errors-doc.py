@@ -3,7 +3,7 @@
 
 Usage: scripts/update-errors-doc.py [PATH-TO-scriber]   (default: target/debug/scriber)
 
-Each ```toml file=NAME block sets a file for the examples that follow it in its section
+Each ```toml file=NAME (or xml, svg) block sets a file for the examples that follow it in its section
 (## heading); each ```console block runs its `$ scriber ...` line in a fresh folder holding
 those files, and its output and exit status are written back under it. The test
 crates/scriber-cli/tests/errors_doc.rs checks the same, so run this after changing a message.
@@ -24,7 +24,7 @@ while i < len(lines):
     line = lines[i]
     if line.startswith("## "):
         files = {}
-    match = re.fullmatch(r"```toml file=(\S+)", line)
+    match = re.fullmatch(r"```\w+ file=(\S+)", line)
     if match:
         end = lines.index("```", i + 1)
         files[match.group(1)] = "\n".join(lines[i + 1 : end]) + "\n"

@@ -32,7 +32,12 @@ fn examples() -> Vec<Example> {
         if line.starts_with("## ") {
             files.clear();
         }
-        if let Some(name) = line.strip_prefix("```toml file=") {
+        // ```toml file=NAME, ```xml file=NAME, ...
+        let file_block = line
+            .strip_prefix("```")
+            .and_then(|info| info.split_once(" file="))
+            .map(|(_, name)| name);
+        if let Some(name) = file_block {
             let end = block_end(i + 1);
             files.insert(name.to_string(), lines[i + 1..end].join("\n") + "\n");
             i = end + 1;

@@ -225,17 +225,29 @@ impl fmt::Display for TomlError {
 
 /// A robot file whose content is invalid: the file's name, and the model's error as its
 /// source (a joint's field, the tool, the gravity, ...).
+///
+/// Its `Display` is `FILE:LINE:COL: CAUSE`, the location being that of the culprit's value
+/// (`joints[1].mass` for joint 2's mass), or of its table when the file does not set it.
 #[derive(Debug)]
 pub struct RobotFileError {
     /// Path of the file, or `built-in NAME`.
     pub source_name: String,
+    /// The dotted key path of the culprit in the file (`joints[1].mass`, `tool.mass`,
+    /// `gravity`), when the cause names one.
+    pub key: Option<String>,
+    /// Where the key is (or its table, for a key the file does not set), when found.
+    pub location: Option<Location>,
     /// What is wrong in it.
     pub source: Box<Error>,
 }
 
 impl fmt::Display for RobotFileError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.source_name, self.source)
+        write!(f, "{}", self.source_name)?;
+        if let Some(location) = self.location {
+            write!(f, ":{location}")?;
+        }
+        write!(f, ": {}", self.source)
     }
 }
 

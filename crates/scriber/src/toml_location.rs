@@ -17,7 +17,7 @@
 //! assert_eq!(document.path_at(text.find("-1.0").unwrap()).unwrap(), "drawing.shapes[1].radius");
 //! ```
 
-use crate::error::{Error, Location, TomlError};
+use crate::error::{Error, Location, RobotFileError, TomlError};
 use std::ops::Range;
 use toml_edit::{ImDocument, Item, Table, Value};
 
@@ -329,6 +329,31 @@ pub fn toml_error(text: &str, source_name: &str, error: &toml::de::Error) -> Err
         message: error.message().trim().replace('\n', "; "),
         snippet: span.map(|s| snippet(text, s)),
     }))
+}
+
+/// `error`, found when compiling the robot file `source_name` (whose text is `text`), as a
+/// [`RobotFileError`] with the key path and location of the field it names.
+pub fn robot_file_error(text: &str, source_name: &str, error: Error) -> Error {
+    let key = match &error {
+        Error::InvalidJoint { joint, field, .. } => {
+            Some(format!("joints[{}].{field}", joint.saturating_sub(1)))
+        }
+        Error::InvalidTool { field, .. } => Some(format!("tool.{field}")),
+        Error::InvalidModel { field, .. } => Some(field.to_string()),
+        Error::Dimension { what, .. } => Some(what.clone()),
+        Error::NoJoints => Some("joints".to_string()),
+        _ => None,
+    };
+    let location = key
+        .as_deref()
+        .and_then(|key| Document::parse(text)?.locate(key))
+        .map(|found| found.location);
+    Error::RobotFile(RobotFileError {
+        source_name: source_name.to_string(),
+        key,
+        location,
+        source: Box::new(error),
+    })
 }
 
 #[cfg(test)]

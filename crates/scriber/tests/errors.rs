@@ -42,10 +42,11 @@ fn a_bad_robot_file_is_reached_from_the_scenario_key_through_source() {
     let error = Scenario::load(&scenario).unwrap_err();
     let message = error.to_string();
     let bad = dir.join("bad.toml").display().to_string();
+    let (line, column) = line_column(TWO_JOINT_ROBOT, TWO_JOINT_ROBOT.find("-0.5").unwrap());
     assert_eq!(
         message,
         format!(
-            "{}:1:9: robot = \"bad.toml\": {bad}: joint 2: `mass` must be a finite number >= 0 kg, got -0.5",
+            "{}:1:9: robot = \"bad.toml\": {bad}:{line}:{column}: joint 2: `mass` must be a finite number >= 0 kg, got -0.5",
             scenario.display()
         )
     );
@@ -66,6 +67,8 @@ fn a_bad_robot_file_is_reached_from_the_scenario_key_through_source() {
         panic!("{robot_file:?}")
     };
     assert_eq!(file.source_name, bad);
+    assert_eq!(file.key.as_deref(), Some("joints[1].mass"));
+    assert_eq!(file.location, Some(Location { line, column }));
     let joint = robot_file
         .source()
         .and_then(|e| e.downcast_ref::<Error>())

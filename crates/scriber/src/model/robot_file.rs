@@ -121,10 +121,7 @@ pub fn model_from_str(text: &str, source_name: &str) -> Result<Model> {
     });
     model.map_err(|e| match e {
         Error::Parse { .. } | Error::Toml(_) | Error::Read(_) => e,
-        other => Error::RobotFile(crate::error::RobotFileError {
-            source_name: source_name.to_string(),
-            source: Box::new(other),
-        }),
+        other => crate::toml_location::robot_file_error(text, source_name, other),
     })
 }
 

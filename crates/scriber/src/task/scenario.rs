@@ -361,6 +361,10 @@ fn robot(file: &ScenarioFile, base: &FsPath) -> Result<Model> {
             field: "tip",
             problem,
         } => invalid("tip", problem),
+        // A tip that is not a link of the URDF: the `tip` key is at fault.
+        Error::InvalidUrdf { ref element, .. } if element.starts_with("tip ") => {
+            Error::in_named_file("tip", format!("{:?}", file.tip.as_deref().unwrap_or_default()), e)
+        }
         // The robot file's own error, under the key that names it.
         other => Error::in_named_file("robot", format!("{name:?}"), other),
     })?;
