@@ -101,3 +101,38 @@ fn every_catalogued_error_prints_what_the_catalogue_shows() {
         }
     }
 }
+
+/// A message that quotes a pathological input is cut at the terminal: no line beyond 300
+/// characters (and the note saying how much was cut), no report beyond 4 KiB.
+#[test]
+fn pathological_inputs_give_short_messages() {
+    let huge = "x".repeat(200_000);
+    let cases = [
+        // A semantic error quoting a 200 kB value.
+        format!("[solver]\nmethod = \"{huge}\"\n"),
+        // A syntax error on a 200 kB line: the snippet is a window around the culprit.
+        format!("name = \"{huge}\n"),
+        format!("name = [{}\"oops\" x]\n", "1, ".repeat(70_000)),
+    ];
+    for text in &cases {
+        let folder = tempfile::tempdir().expect("a temporary folder");
+        std::fs::write(folder.path().join("scenario.toml"), text).expect("the scenario");
+        let output = Command::cargo_bin("scriber")
+            .expect("the scriber binary")
+            .args(["draw", "scenario.toml", "--out", "out"])
+            .current_dir(folder.path())
+            .output()
+            .expect("scriber runs");
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{stderr}");
+        assert!(stderr.starts_with("error: scenario.toml:"), "{stderr}");
+        assert!(stderr.len() <= 4096 + 64, "{} bytes", stderr.len());
+        for line in stderr.lines() {
+            assert!(
+                line.chars().count() <= 300 + 45,
+                "a line of {} characters",
+                line.chars().count()
+            );
+        }
+    }
+}

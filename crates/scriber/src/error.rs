@@ -51,7 +51,9 @@ pub enum Error {
     /// A model needs at least one joint.
     #[error("the robot has no joints: at least one [[joints]] table is expected")]
     NoJoints,
-    /// A file could not be read or parsed. `source_name` is the path or the built-in name.
+    /// A file could not be parsed (URDF XML, SVG, a font); reading failures are
+    /// [`Error::Read`] and TOML ones [`Error::Toml`]. `source_name` is the path or the
+    /// built-in name.
     #[error("{source_name}: {message}")]
     Parse {
         /// Path of the file, or `built-in NAME`.
