@@ -303,6 +303,15 @@ impl ScenarioError {
 }
 
 impl Error {
+    /// The error `source` of a procedure run for the scenario key `key` (the inverse
+    /// kinematics of `start.on_wall`, for example), kept as the source.
+    pub fn at_key(key: impl Into<String>, source: Error) -> Error {
+        Error::Scenario(Box::new(ScenarioError {
+            source: Some(Box::new(source)),
+            ..ScenarioError::new(key, "")
+        }))
+    }
+
     /// The error `source` of a file that the scenario key `key` names, `value` being the
     /// key's value as written (`robot`, `"arm.toml"`).
     pub fn in_named_file(key: impl Into<String>, value: impl Into<String>, source: Error) -> Error {

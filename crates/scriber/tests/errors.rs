@@ -222,3 +222,20 @@ fn tempdir() -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+#[test]
+fn a_failed_start_solve_keeps_the_solver_error_as_its_source() {
+    // Within reach, but the pen would have to point up at a point above the shoulder.
+    let text = "robot = \"ur5e\"\n[start]\non_wall = true\n\
+                [wall]\npoint = [0.0, 0.0, 0.9]\nnormal = [0.0, 0.0, -1.0]\nup = [1.0, 0.0, 0.0]\n\
+                [[drawing.shapes]]\nshape = \"circle\"\nradius = 0.01\n";
+    let error = scenario_error(parse(text).unwrap_err());
+    let (line, column) = line_column(text, text.find("true").unwrap());
+    assert_eq!(
+        (error.key.as_str(), error.location),
+        ("start.on_wall", Some(Location { line, column }))
+    );
+    let cause = error.source.as_deref().expect("the solver's error");
+    assert!(matches!(cause, Error::NoSolution(_)), "{cause:?}");
+    assert!(error.to_string().ends_with(&cause.to_string()), "{error}");
+}

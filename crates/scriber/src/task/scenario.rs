@@ -622,8 +622,8 @@ fn start_on_wall(
         position: wall.to_base(first_point),
         tool_axis: -wall.normal,
     };
-    let q = ik::solve_position_and_axis(model, &target, &guess)
-        .map_err(|e| invalid("start.on_wall", e.to_string()))?;
+    let q =
+        ik::solve_position_and_axis(model, &target, &guess).map_err(|e| Error::at_key("start.on_wall", e))?;
     notes.push(format!(
         "start joints solved by inverse kinematics: [{}] deg",
         q.iter()
