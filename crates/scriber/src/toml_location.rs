@@ -212,6 +212,18 @@ impl<'a> Document<'a> {
         })
     }
 
+    /// The byte range of the value at `path`, when the file sets it.
+    fn span_of(&self, path: &str) -> Option<Range<usize>> {
+        let mut node = Node::Table(self.document.as_table());
+        for step in parse_path(path)? {
+            node = match step {
+                Step::Key(key) => node.key(&key)?.0,
+                Step::Index(index) => node.index(index)?,
+            };
+        }
+        node.span()
+    }
+
     /// The deepest key path whose key or value holds byte `offset` (where a TOML
     /// deserialisation error points), e.g. `contact.frcition` for an unknown key.
     pub fn path_at(&self, offset: usize) -> Option<String> {
@@ -306,17 +318,45 @@ pub fn snippet(text: &str, span: Range<usize>) -> String {
 /// column, the key path at the culprit (`contact.frcition` for an unknown key), the
 /// parser's message on one line and the snippet under it.
 pub fn toml_error(text: &str, source_name: &str, error: &toml::de::Error) -> Error {
+    toml_error_within(text, source_name, error, None)
+}
+
+/// As [`toml_error`], the culprit being inside `element` (a key path such as
+/// `drawing.shapes[1]`, found by the caller) when the parser blamed a whole array holding
+/// it, as serde does for errors inside a tagged enum. Within the element (or the span the
+/// parser gave), an unknown key is narrowed to that key, and a value of the wrong type to
+/// the one value the message quotes, when only one matches.
+pub fn toml_error_within(
+    text: &str,
+    source_name: &str,
+    error: &toml::de::Error,
+    element: Option<&str>,
+) -> Error {
     let document = Document::parse(text);
     let mut span = error.span();
-    // Inside a tagged enum (a drawing's shapes) serde reports an unknown key at the whole
-    // array: narrow it to the key.
-    let unknown = error
-        .message()
+    if let (Some(document), Some(within), Some(element)) = (&document, &span, element) {
+        if let Some(element_span) = document.span_of(element) {
+            if within.start <= element_span.start && element_span.end <= within.end {
+                span = Some(element_span);
+            }
+        }
+    }
+    let message = error.message();
+    let unknown = message
         .strip_prefix("unknown field `")
         .and_then(|rest| rest.split('`').next());
-    if let (Some(document), Some(within), Some(name)) = (&document, &span, unknown) {
-        if let Some(key_span) = first_key_named(Node::Table(document.document.as_table()), name, within) {
-            span = Some(key_span);
+    if let (Some(document), Some(within)) = (&document, span.clone()) {
+        let root = Node::Table(document.document.as_table());
+        let narrowed = match unknown {
+            Some(name) => first_key_named(root, name, &within),
+            None => message.strip_prefix("invalid type: ").and_then(|rest| {
+                let mut matches = Vec::new();
+                values_quoted_by(root, rest, &within, &mut matches);
+                (matches.len() == 1).then(|| matches.remove(0))
+            }),
+        };
+        if let Some(narrowed) = narrowed {
+            span = Some(narrowed);
         }
     }
     let key = span
@@ -326,9 +366,32 @@ pub fn toml_error(text: &str, source_name: &str, error: &toml::de::Error) -> Err
         source_name: source_name.to_string(),
         location: span.as_ref().map(|s| Location::of_offset(text, s.start)),
         key,
-        message: error.message().trim().replace('\n', "; "),
+        message: message.trim().replace('\n', "; "),
         snippet: span.map(|s| snippet(text, s)),
     }))
+}
+
+/// The spans of the scalar values inside `within` that serde's message `invalid type: ...`
+/// (without its prefix) quotes, as serde quotes them (`string "big"`, ``integer `5` ``).
+fn values_quoted_by(node: Node<'_>, message: &str, within: &Range<usize>, matches: &mut Vec<Range<usize>>) {
+    for (_, _, child) in node.children() {
+        let value = match child {
+            Node::Item(Item::Value(value)) | Node::Value(value) => Some(value),
+            _ => None,
+        };
+        let quoted = value.and_then(|value| match value {
+            Value::String(s) => Some(format!("string {:?},", s.value())),
+            Value::Integer(i) => Some(format!("integer `{}`,", i.value())),
+            Value::Boolean(b) => Some(format!("boolean `{}`,", b.value())),
+            _ => None,
+        });
+        if let (Some(quoted), Some(span)) = (quoted, child.span()) {
+            if message.starts_with(&quoted) && within.start <= span.start && span.end <= within.end {
+                matches.push(span);
+            }
+        }
+        values_quoted_by(child, message, within, matches);
+    }
 }
 
 /// `error`, found when compiling the robot file `source_name` (whose text is `text`), as a

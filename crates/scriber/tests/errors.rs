@@ -239,3 +239,47 @@ fn a_failed_start_solve_keeps_the_solver_error_as_its_source() {
     assert!(matches!(cause, Error::NoSolution(_)), "{cause:?}");
     assert!(error.to_string().ends_with(&cause.to_string()), "{error}");
 }
+
+/// serde reports errors inside a drawing's shapes at the whole array: the shape at fault,
+/// and the key within it, are found again.
+#[test]
+fn errors_inside_a_shape_name_that_shape_and_key() {
+    let circle = "[[drawing.shapes]]\nshape = \"circle\"\nradius = 0.05\ncenter = [0.0, 0.0]\n";
+    let toml_error = |text: &str| match parse(text).unwrap_err() {
+        Error::Toml(error) => *error,
+        other => panic!("expected a TOML error, got {other:?}"),
+    };
+    let place = |text: &str, needle: &str| {
+        let (line, column) = line_column(text, text.rfind(needle).unwrap());
+        Some(Location { line, column })
+    };
+
+    // A value of the wrong type in the second shape.
+    let text = format!("{circle}[[drawing.shapes]]\nshape = \"circle\"\nradius = \"big\"\n");
+    let error = toml_error(&text);
+    assert_eq!(error.key.as_deref(), Some("drawing.shapes[1].radius"));
+    assert_eq!(error.location, place(&text, "\"big\""));
+
+    // `center` is a key of circles, not of lines: the third shape's is the culprit.
+    let text = format!("{circle}{circle}[[drawing.shapes]]\nshape = \"line\"\nfrom = [0.0, 0.0]\nto = [0.1, 0.0]\ncenter = [0.1, 0.1]\n");
+    let error = toml_error(&text);
+    assert_eq!(error.key.as_deref(), Some("drawing.shapes[2].center"));
+    assert_eq!(error.location, place(&text, "center"));
+
+    // A missing key: the shape's table.
+    let text = format!("{circle}[[drawing.shapes]]\nshape = \"circle\"\n");
+    let error = toml_error(&text);
+    assert_eq!(error.key.as_deref(), Some("drawing.shapes[1]"));
+    assert_eq!(error.location, place(&text, "[[drawing.shapes]]"));
+    assert!(
+        error.message.contains("missing field `radius`"),
+        "{}",
+        error.message
+    );
+
+    // Two values the message could quote: the shape, not a guess between them.
+    let text = format!("{circle}[[drawing.shapes]]\nshape = \"polygon\"\nsides = \"6\"\nradius = 0.05\ncenter = [0.0, 0.0]\nstart_deg = \"6\"\n");
+    let error = toml_error(&text);
+    assert_eq!(error.key.as_deref(), Some("drawing.shapes[1]"), "{error}");
+    assert!(error.message.starts_with("invalid type: string \"6\""), "{error}");
+}

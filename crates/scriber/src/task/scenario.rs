@@ -302,10 +302,22 @@ impl Scenario {
     /// (of its table, for a key left to its default) and, for a bad robot, URDF or SVG file
     /// that a key names, that file's error as its [`source`](std::error::Error::source).
     pub fn from_str(text: &str, source_name: &str, base: &FsPath, default_name: &str) -> Result<Scenario> {
-        let file: ScenarioFile =
-            toml::from_str(text).map_err(|e| crate::toml_location::toml_error(text, source_name, &e))?;
+        let file: ScenarioFile = toml::from_str(text).map_err(|e| {
+            let shape = failing_shape(text).map(|i| format!("drawing.shapes[{i}]"));
+            crate::toml_location::toml_error_within(text, source_name, &e, shape.as_deref())
+        })?;
         build(file, base, default_name).map_err(|e| placed_in_file(e, text, source_name))
     }
+}
+
+/// The first of the drawing's shapes that does not read as a [`Shape`]: serde reports errors
+/// inside a tagged enum at the whole array, so the culprit is found by reading each alone.
+fn failing_shape(text: &str) -> Option<usize> {
+    let table: toml::Table = toml::from_str(text).ok()?;
+    let shapes = table.get("drawing")?.get("shapes")?.as_array()?;
+    shapes
+        .iter()
+        .position(|shape| Shape::deserialize(shape.clone()).is_err())
 }
 
 /// `error` as a [`ScenarioError`] of the file `source_name` (whose text is `text`): the key
