@@ -15,6 +15,9 @@
 //!   recursive Newton-Euler, composite rigid body mass matrix, static torque, manipulability.
 //! - [`task`]: drawings on a wall, timing, inverse kinematics along a path, the drawing
 //!   simulation and its summary.
+//! - [`error`]: the [`Error`] every function returns, with one structured error per area
+//!   (reading files, TOML, robot files, scenarios) chained by `source()`;
+//!   [`toml_location`] finds a key path's line and column in a TOML file for them.
 //!
 //! ## Conventions (used everywhere, tested)
 //!
