@@ -33,6 +33,7 @@ pub mod redundancy;
 pub mod report_replica;
 pub mod scenario;
 pub mod simulate;
+pub mod spike;
 pub mod summary;
 pub mod svg;
 pub mod text;

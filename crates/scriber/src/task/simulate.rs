@@ -26,12 +26,30 @@
 //! **Torques.** The wall pushes the pen with the wrench `F = [f n - mu f t; 0]` (normal
 //! force `f` along the wall normal `n`, Coulomb drag against the direction of travel `t`),
 //! base-frame components at the TCP. Quasi-static: `tau = g(q) - J(q)^T F`. Full:
-//! `tau = M(q) qdd + C(q, qd) qd + g(q) - J(q)^T F` with the trajectory's `qd` and `qdd =
-//! (qd_k - qd_{k-1}) / dt` (the integrator's own rate change). The split reported is
-//! gravity `g(q)`, contact `-J^T F`, and inertial + Coriolis (the rest).
+//! `tau = M(q) qdd + C(q, qd) qd + g(q) - J(q)^T F`, the split reported being gravity
+//! `g(q)`, contact `-J^T F`, and inertial + Coriolis (the rest).
 //!
-//! Samples are the start and the state after every step; each is handed to a callback as it
-//! is made, so memory does not grow with the number of samples.
+//! **Joint rates and accelerations recorded.** Every integrator advances by
+//! `q_{k+1} = q_k + dt_k r_k`, with `r_k` the rate of the step leaving sample `k` (for RK4
+//! the combined rate `(k1 + 2 k2 + 2 k3 + k4) / 6`, not its first stage).
+//! - Quasi-static: `qd_k = r_k` and `qdd_k = (r_k - r_{k-1}) / dt_{k-1}` (0 at the start),
+//!   as the motion was integrated; they do not enter the torques.
+//! - Full: inverse dynamics is evaluated at one state, sample `k`'s: `q_k` with `qd_k` and
+//!   `qdd_k` the first and second derivative at `t_k` of the quadratic through `q_{k-1}`,
+//!   `q_k`, `q_{k+1}` (the non-uniform three-point formulas; with steps `a` before and `b`
+//!   after, `qd_k = [-b^2 q_{k-1} + (b^2 - a^2) q_k + a^2 q_{k+1}] / (a b (a + b))`, error
+//!   `O(dt^2)`, and `qdd_k = 2 [b q_{k-1} - (a + b) q_k + a q_{k+1}] / (a b (a + b))`,
+//!   `O(dt^2)` for equal steps). The first and last sample use the one-sided quadratic
+//!   through their two neighbours on one side (`qd` still `O(dt^2)`, `qdd` `O(dt)`); a run of
+//!   two samples uses their difference quotient and no acceleration. (The step rate `r_k`
+//!   and its backward difference, used before, lie half a step apart: an `O(dt)` error.)
+//!
+//! Samples are the start and the state after every step; each is handed to a callback as
+//! soon as it is complete: one step behind the integration (two at the start), since its
+//! rates need the next sample's joints. Memory does not grow with the number of samples.
+//!
+//! **Spikes.** Joint speed and acceleration spikes are found and explained as the samples
+//! pass, see [`spike`](super::spike).
 
 use super::drawing::Path;
 use super::ik::{orientation_error, DampedSolve, SolveScratch};
@@ -153,9 +171,12 @@ pub struct Sample<'a> {
     pub pen_down: bool,
     /// Joint positions, rad or m.
     pub q: &'a [f64],
-    /// Joint rates used for the step leaving this sample, rad/s or m/s.
+    /// Joint rates, rad/s or m/s: quasi-static, the rate of the step leaving this sample
+    /// (`q_{k+1} = q_k + dt qd_k`); full dynamics, the three-point derivative at this
+    /// sample that the torques use (see the module docs).
     pub qd: &'a [f64],
-    /// Joint accelerations, `(qd_k - qd_{k-1}) / dt`.
+    /// Joint accelerations: quasi-static `(qd_k - qd_{k-1}) / dt`; full dynamics the
+    /// three-point second derivative at this sample.
     pub qdd: &'a [f64],
     /// TCP position, base frame, m.
     pub tcp: Vec3,
@@ -247,19 +268,121 @@ fn rotation_angle(a: &Mat3, b: &Mat3) -> f64 {
 }
 
 struct Scratch {
-    data: Data,
     probe: Data,
     solve: SolveScratch,
     qd: Vec<f64>,
-    previous_qd: Vec<f64>,
     qdd: Vec<f64>,
     stage: [Vec<f64>; 4],
     q_stage: Vec<f64>,
     null_motion: Vec<f64>,
     tau: Vec<f64>,
+    inertial: Vec<f64>,
+}
+
+/// One sample's state at its joints `q`, kept until its torques can be evaluated (with full
+/// dynamics they need the next sample's joints, see the module docs).
+struct Pending {
+    index: usize,
+    node: Node,
+    q: Vec<f64>,
+    /// The rate that advanced `q` to the next sample: `q_{k+1} = q_k + dt step_rate`.
+    step_rate: Vec<f64>,
+    wrench: Wrench,
     gravity: Vec<f64>,
     contact: Vec<f64>,
-    inertial: Vec<f64>,
+    tcp: Vec3,
+    ideal: Vec3,
+    tracking_error: f64,
+    orientation_error: f64,
+    info: super::ik::SolveInfo,
+    pen_down: bool,
+    leaves_down: bool,
+    /// The path's velocity jumps here (a segment end of per-segment timing).
+    velocity_jump: bool,
+    /// The ideal path's largest speed and acceleration on either side of the sample, m/s
+    /// and m/s^2 (what the joints must give through the Jacobian).
+    demand: (f64, f64),
+    /// Kinematics, Jacobian and gravity at `q`.
+    data: Data,
+}
+
+impl Pending {
+    fn new(model: &Model) -> Self {
+        let n = model.dof();
+        Pending {
+            index: 0,
+            node: Node {
+                time: 0.0,
+                label: 1,
+                arrive_segment: 0,
+                arrive_local: 0.0,
+                leave_segment: 0,
+                leave_local: 0.0,
+                leave_dt: 0.0,
+                arrive_dt: 0.0,
+            },
+            q: vec![0.0; n],
+            step_rate: vec![0.0; n],
+            wrench: [0.0; 6],
+            gravity: vec![0.0; n],
+            contact: vec![0.0; n],
+            tcp: Vec3::zeros(),
+            ideal: Vec3::zeros(),
+            tracking_error: 0.0,
+            orientation_error: 0.0,
+            info: super::ik::SolveInfo {
+                sigma_min: 0.0,
+                rank: 0,
+                manipulability: 0.0,
+            },
+            pen_down: false,
+            leaves_down: false,
+            velocity_jump: false,
+            demand: (0.0, 0.0),
+            data: Data::new(model),
+        }
+    }
+}
+
+/// Which samples give the joint rate and acceleration of a sample (see the module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stencil {
+    /// The only sample: its step rate, no acceleration.
+    Single,
+    /// One of two samples: their difference quotient, no acceleration.
+    Pair,
+    /// The first of three (one-sided).
+    Forward,
+    /// The middle of three.
+    Central,
+    /// The last of three (one-sided).
+    Backward,
+}
+
+/// Weights of the first and second derivative at `offsets[at]` (= 0) of the quadratic
+/// through three samples at times `offsets` (relative to the sample): the non-uniform
+/// three-point formulas, exact for quadratics.
+fn three_point_weights(offsets: [f64; 3], at: usize) -> ([f64; 3], [f64; 3]) {
+    let x = offsets[at];
+    let mut first = [0.0; 3];
+    let mut second = [0.0; 3];
+    for m in 0..3 {
+        let (a, b) = (offsets[(m + 1) % 3], offsets[(m + 2) % 3]);
+        let denominator = (offsets[m] - a) * (offsets[m] - b);
+        first[m] = (2.0 * x - a - b) / denominator;
+        second[m] = 2.0 / denominator;
+    }
+    (first, second)
+}
+
+/// What the run adds up across samples, beside the summary.
+struct Bookkeeping {
+    first_tcp: Option<Vec3>,
+    last_tcp: Vec3,
+    // Where the pen was when the current stroke started (for its closure error).
+    stroke_start_tcp: Option<Vec3>,
+    closure_error: f64,
+    last_index: usize,
 }
 
 impl Task {
@@ -331,8 +454,9 @@ impl Task {
     }
 }
 
-/// Simulates `task`, handing every sample to `sink` as soon as it is computed; returns the
-/// summary. `sink` may stop the run early with `ControlFlow::Break`.
+/// Simulates `task`, handing every sample to `sink` as soon as it is complete (one sample
+/// behind the integration, see the module docs); returns the summary. `sink` may stop the
+/// run early with `ControlFlow::Break`.
 ///
 /// # Errors
 /// [`Error::NoSolution`] if the joint state stops being finite (the solve broke down),
@@ -347,36 +471,38 @@ where
     model.check_dimension("start", &task.start)?;
     super::reach::check_reach(model, &task.wall, &task.path)?;
     let mut s = Scratch {
-        data: Data::new(model),
         probe: Data::new(model),
         solve: SolveScratch::new(n),
         qd: vec![0.0; n],
-        previous_qd: vec![0.0; n],
         qdd: vec![0.0; n],
         stage: [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]],
         q_stage: vec![0.0; n],
         null_motion: vec![0.0; n],
         tau: vec![0.0; n],
-        gravity: vec![0.0; n],
-        contact: vec![0.0; n],
         inertial: vec![0.0; n],
     };
+    // The last three samples, sample k in slot k % 3.
+    let mut slots = [Pending::new(model), Pending::new(model), Pending::new(model)];
     let mut summary = Summary::new(model);
     summary.duration = task.schedule.duration();
     let mut q = task.start.clone();
-    let target_rotation = algorithm::forward_kinematics(model, &mut s.data, &q).rotation;
-    let mut first_tcp = None;
-    let mut last_tcp = Vec3::zeros();
+    let target_rotation = algorithm::forward_kinematics(model, &mut s.probe, &q).rotation;
     let strokes = task.path.stroke_numbers();
     let closed_strokes = task.path.closed_strokes();
     summary.closed_path = closed_strokes.iter().any(|&c| c);
     summary.strokes = closed_strokes.len();
     summary.pen_up_travel = task.path.pen_up_travel();
     summary.file_order_travel = task.path.file_order_travel;
-    // Where the pen was when the current stroke started (for its closure error).
-    let mut stroke_start_tcp: Option<Vec3> = None;
-    let mut closure_error: f64 = 0.0;
-    let last_index = task.schedule.sample_count() - 1;
+    let mut book = Bookkeeping {
+        first_tcp: None,
+        last_tcp: Vec3::zeros(),
+        stroke_start_tcp: None,
+        closure_error: 0.0,
+        last_index: task.schedule.sample_count() - 1,
+    };
+    let last_index = book.last_index;
+    let mut spikes = super::spike::SpikeDetector::new(task);
+    let mut stopped = false;
     for (index, node) in nodes(&task.schedule).enumerate() {
         if q.iter().any(|x| !x.is_finite()) {
             return Err(Error::NoSolution(format!(
@@ -384,19 +510,33 @@ where
                 node.time
             )));
         }
+        let p = &mut slots[index % 3];
+        p.index = index;
+        p.node = node;
+        p.q.copy_from_slice(&q);
         // Kinematics, Jacobian and gravity at q, once.
-        joint_placements(model, &mut s.data, &q);
-        jacobian_from_kinematics(model, &mut s.data);
-        gravity_from_kinematics(model, &mut s.data);
-        let tcp = s.data.base_from_tcp;
+        joint_placements(model, &mut p.data, &q);
+        jacobian_from_kinematics(model, &mut p.data);
+        gravity_from_kinematics(model, &mut p.data);
+        let tcp = p.data.base_from_tcp;
         let arrive = task.state(node.arrive_segment, node.arrive_local);
         let leave = task.state(node.leave_segment, node.leave_local);
-        let ideal = task.ideal_position(&arrive);
-        let pen_down = task.path.segments[node.arrive_segment].pen_down();
-        let leaves_down = task.path.segments[node.leave_segment].pen_down();
-        let wrench = if pen_down {
+        p.ideal = task.ideal_position(&arrive);
+        p.pen_down = task.path.segments[node.arrive_segment].pen_down();
+        p.leaves_down = task.path.segments[node.leave_segment].pen_down();
+        let (v_arrive, v_leave) = (task.xd_open_loop(&arrive), task.xd_open_loop(&leave));
+        p.velocity_jump = (v_leave - v_arrive).norm() > 1e-9 * (1.0 + v_leave.norm().max(v_arrive.norm()));
+        let acceleration = |state: &PathState| {
+            (task.wall.direction_to_base(state.acceleration) + task.wall.normal * state.height_acceleration)
+                .norm()
+        };
+        p.demand = (
+            v_leave.norm().max(v_arrive.norm()),
+            acceleration(&arrive).max(acceleration(&leave)),
+        );
+        p.wrench = if p.pen_down {
             // Friction against the travel on the wall: at a stroke's end, the way it arrived.
-            let along = if leaves_down {
+            let along = if p.leaves_down {
                 leave.velocity
             } else {
                 arrive.velocity
@@ -406,13 +546,13 @@ where
             [0.0; 6]
         };
         for i in 0..n {
-            let column = s.data.jacobian.column(i);
-            s.gravity[i] = s.data.gravity[i];
-            s.contact[i] = -(0..6).map(|r| column[r] * wrench[r]).sum::<f64>();
+            let column = p.data.jacobian.column(i);
+            p.gravity[i] = p.data.gravity[i];
+            p.contact[i] = -(0..6).map(|r| column[r] * p.wrench[r]).sum::<f64>();
         }
         // Joint rates for the step that leaves this sample.
         let xd = match task.integrator {
-            Integrator::Euler | Integrator::Rk4 => task.xd_open_loop(&leave),
+            Integrator::Euler | Integrator::Rk4 => v_leave,
             Integrator::ClosedLoop {
                 position_gain,
                 orientation_gain,
@@ -420,123 +560,255 @@ where
                 let target = task.ideal_position(&leave);
                 let dp = (target - tcp.translation) * position_gain;
                 let dw = orientation_error(&tcp.rotation, &target_rotation) * orientation_gain;
-                let mut xd = task.xd_open_loop(&leave);
+                let mut xd = v_leave;
                 let mut linear = xd.fixed_rows_mut::<3>(0);
                 linear += dp;
                 xd.fixed_rows_mut::<3>(3).copy_from(&dw);
                 xd
             }
         };
-        let info = task.rate(&s.data, &mut s.solve, &q, &xd, &mut s.null_motion, &mut s.qd);
-        if index == 0 {
-            s.previous_qd.copy_from_slice(&s.qd);
-        }
-        for i in 0..n {
-            s.qdd[i] = (s.qd[i] - s.previous_qd[i]) / node.arrive_dt;
-        }
-        match task.dynamics {
-            Dynamics::QuasiStatic => {
-                for i in 0..n {
-                    s.tau[i] = s.gravity[i] + s.contact[i];
-                    s.inertial[i] = 0.0;
-                }
-            }
-            Dynamics::Full => {
-                let tau = algorithm::rnea(model, &mut s.probe, &q, &s.qd, &s.qdd, &wrench);
-                for i in 0..n {
-                    s.tau[i] = tau[i];
-                    s.inertial[i] = tau[i] - s.gravity[i] - s.contact[i];
-                }
-            }
-        }
-        let tracking_error = (tcp.translation - ideal).norm();
-        let orientation = rotation_angle(&tcp.rotation, &target_rotation);
-        let sample = Sample {
-            index,
-            time: node.time,
-            segment: node.label,
-            stroke: strokes[node.arrive_segment],
-            pen_down,
-            q: &q,
-            qd: &s.qd,
-            qdd: &s.qdd,
-            tcp: tcp.translation,
-            ideal,
-            tracking_error,
-            orientation_error: orientation,
-            wrench,
-            tau: &s.tau,
-            tau_gravity: &s.gravity,
-            tau_contact: &s.contact,
-            tau_inertial: &s.inertial,
-            manipulability: info.manipulability,
-            sigma_min: info.sigma_min,
-            rank: info.rank,
-        };
-        record(task, &mut summary, &sample, &s.data);
-        first_tcp.get_or_insert(tcp.translation);
-        last_tcp = tcp.translation;
-        // A stroke starts where the step leaving a sample is drawn after a pen-up move (or
-        // at the start), and ends where a drawn step is followed by a pen-up move (or the end).
-        if leaves_down && (index == 0 || !pen_down) {
-            stroke_start_tcp = Some(tcp.translation);
-        }
-        let stroke_ends = pen_down && (index == last_index || !leaves_down);
-        if stroke_ends && closed_strokes.get(sample.stroke - 1).copied().unwrap_or(false) {
-            if let Some(start) = stroke_start_tcp.take() {
-                closure_error = closure_error.max((tcp.translation - start).norm());
-            }
-        }
-        if sink(&sample).is_break() {
-            break;
-        }
+        p.info = task.rate(
+            &p.data,
+            &mut s.solve,
+            &q,
+            &xd,
+            &mut s.null_motion,
+            &mut p.step_rate,
+        );
+        p.tcp = tcp.translation;
+        p.tracking_error = (tcp.translation - p.ideal).norm();
+        p.orientation_error = rotation_angle(&tcp.rotation, &target_rotation);
         // Step to the next sample.
         let dt = node.leave_dt;
-        match task.integrator {
-            Integrator::Euler | Integrator::ClosedLoop { .. } => {
+        if task.integrator == Integrator::Rk4 {
+            let (segment, t0) = (node.leave_segment, node.leave_local);
+            s.stage[0].copy_from_slice(&p.step_rate);
+            for (k, fraction) in [(1, 0.5), (2, 0.5), (3, 1.0)] {
                 for i in 0..n {
-                    q[i] += dt * s.qd[i];
+                    s.q_stage[i] = q[i] + fraction * dt * s.stage[k - 1][i];
                 }
+                let mut out = std::mem::take(&mut s.stage[k]);
+                task.open_loop_rate(
+                    &mut s.probe,
+                    &mut s.solve,
+                    &s.q_stage,
+                    segment,
+                    t0 + fraction * dt,
+                    &mut s.null_motion,
+                    &mut out,
+                );
+                s.stage[k] = out;
             }
-            Integrator::Rk4 => {
-                let (segment, t0) = (node.leave_segment, node.leave_local);
-                s.stage[0].copy_from_slice(&s.qd);
-                for (k, fraction) in [(1, 0.5), (2, 0.5), (3, 1.0)] {
-                    for i in 0..n {
-                        s.q_stage[i] = q[i] + fraction * dt * s.stage[k - 1][i];
-                    }
-                    let mut out = std::mem::take(&mut s.stage[k]);
-                    task.open_loop_rate(
-                        &mut s.probe,
-                        &mut s.solve,
-                        &s.q_stage,
-                        segment,
-                        t0 + fraction * dt,
-                        &mut s.null_motion,
-                        &mut out,
-                    );
-                    s.stage[k] = out;
-                }
-                for i in 0..n {
-                    q[i] += dt / 6.0
-                        * (s.stage[0][i] + 2.0 * s.stage[1][i] + 2.0 * s.stage[2][i] + s.stage[3][i]);
-                }
+            // The rate recorded is the one that advances q.
+            for i in 0..n {
+                p.step_rate[i] =
+                    (s.stage[0][i] + 2.0 * s.stage[1][i] + 2.0 * s.stage[2][i] + s.stage[3][i]) / 6.0;
             }
         }
-        s.previous_qd.copy_from_slice(&s.qd);
+        for i in 0..n {
+            q[i] += dt * p.step_rate[i];
+        }
+        // Finish the samples whose neighbours are now known.
+        let ready: &[(usize, Stencil)] = match index {
+            1 if last_index == 1 => &[(0, Stencil::Pair), (1, Stencil::Pair)],
+            2 => &[(0, Stencil::Forward), (1, Stencil::Central)],
+            k if k >= 3 => &[(k - 1, Stencil::Central)],
+            _ => &[],
+        };
+        for &(k, stencil) in ready {
+            let sample = finish_sample(task, &slots, k, stencil, &mut s, &strokes);
+            if complete(
+                task,
+                &mut summary,
+                &mut book,
+                &mut spikes,
+                &closed_strokes,
+                &slots[k % 3],
+                &sample,
+                &mut sink,
+            ) {
+                stopped = true;
+                break;
+            }
+        }
+        if stopped {
+            break;
+        }
+    }
+    if !stopped {
+        let stencil = match last_index {
+            0 => Some(Stencil::Single),
+            1 => None,
+            _ => Some(Stencil::Backward),
+        };
+        if let Some(stencil) = stencil {
+            let sample = finish_sample(task, &slots, last_index, stencil, &mut s, &strokes);
+            complete(
+                task,
+                &mut summary,
+                &mut book,
+                &mut spikes,
+                &closed_strokes,
+                &slots[last_index % 3],
+                &sample,
+                &mut sink,
+            );
+        }
     }
     summary.closure_error =
         if task.path.stroke_count() > 1 || task.path.segments.iter().any(|s| !s.pen_down()) {
-            closure_error
+            book.closure_error
         } else {
             // One stroke: where the pen ended against where it started, as always.
-            (last_tcp - first_tcp.unwrap_or_default()).norm()
+            (book.last_tcp - book.first_tcp.unwrap_or_default()).norm()
         };
     let last = task.path.segments.len() - 1;
     let end = task.wall.to_base(task.path.segments[last].end());
-    summary.end_error = (last_tcp - end).norm();
+    summary.end_error = (book.last_tcp - end).norm();
     finish(task, &mut summary);
+    spikes.finish(task, &mut summary.warnings);
     Ok(summary)
+}
+
+/// Joint rates, accelerations and torques of sample `k` from the samples around it.
+#[allow(clippy::needless_range_loop)]
+fn finish_sample<'a>(
+    task: &Task,
+    slots: &'a [Pending; 3],
+    k: usize,
+    stencil: Stencil,
+    s: &'a mut Scratch,
+    strokes: &[usize],
+) -> Sample<'a> {
+    let n = task.model.dof();
+    let p = &slots[k % 3];
+    match (task.dynamics, stencil) {
+        (_, Stencil::Single) => {
+            s.qd.copy_from_slice(&p.step_rate);
+            s.qdd.iter_mut().for_each(|x| *x = 0.0);
+        }
+        (Dynamics::QuasiStatic, _) => {
+            // The step rate and its backward difference, as the motion was integrated.
+            s.qd.copy_from_slice(&p.step_rate);
+            for i in 0..n {
+                s.qdd[i] = if k == 0 {
+                    0.0
+                } else {
+                    (p.step_rate[i] - slots[(k - 1) % 3].step_rate[i]) / p.node.arrive_dt
+                };
+            }
+        }
+        (Dynamics::Full, Stencil::Pair) => {
+            let (a, b) = (&slots[0], &slots[1]);
+            for i in 0..n {
+                s.qd[i] = (b.q[i] - a.q[i]) / a.node.leave_dt;
+                s.qdd[i] = 0.0;
+            }
+        }
+        (Dynamics::Full, _) => {
+            // The three samples around k, and their times relative to k's.
+            let (first, at) = match stencil {
+                Stencil::Forward => (k, 0),
+                Stencil::Central => (k - 1, 1),
+                _ => (k - 2, 2),
+            };
+            let three = [
+                &slots[first % 3],
+                &slots[(first + 1) % 3],
+                &slots[(first + 2) % 3],
+            ];
+            let (h1, h2) = (three[0].node.leave_dt, three[1].node.leave_dt);
+            let offsets = match at {
+                0 => [0.0, h1, h1 + h2],
+                1 => [-h1, 0.0, h2],
+                _ => [-(h1 + h2), -h2, 0.0],
+            };
+            let (w1, w2) = three_point_weights(offsets, at);
+            for i in 0..n {
+                s.qd[i] = (0..3).map(|m| w1[m] * three[m].q[i]).sum();
+                s.qdd[i] = (0..3).map(|m| w2[m] * three[m].q[i]).sum();
+            }
+        }
+    }
+    match task.dynamics {
+        Dynamics::QuasiStatic => {
+            for i in 0..n {
+                s.tau[i] = p.gravity[i] + p.contact[i];
+                s.inertial[i] = 0.0;
+            }
+        }
+        Dynamics::Full => {
+            let tau = algorithm::rnea(&task.model, &mut s.probe, &p.q, &s.qd, &s.qdd, &p.wrench);
+            for i in 0..n {
+                s.tau[i] = tau[i];
+                s.inertial[i] = tau[i] - p.gravity[i] - p.contact[i];
+            }
+        }
+    }
+    Sample {
+        index: p.index,
+        time: p.node.time,
+        segment: p.node.label,
+        stroke: strokes[p.node.arrive_segment],
+        pen_down: p.pen_down,
+        q: &p.q,
+        qd: &s.qd,
+        qdd: &s.qdd,
+        tcp: p.tcp,
+        ideal: p.ideal,
+        tracking_error: p.tracking_error,
+        orientation_error: p.orientation_error,
+        wrench: p.wrench,
+        tau: &s.tau,
+        tau_gravity: &p.gravity,
+        tau_contact: &p.contact,
+        tau_inertial: &s.inertial,
+        manipulability: p.info.manipulability,
+        sigma_min: p.info.sigma_min,
+        rank: p.info.rank,
+    }
+}
+
+/// Records a finished sample and hands it to `sink`; true when `sink` stops the run.
+#[allow(clippy::too_many_arguments)]
+fn complete<F>(
+    task: &Task,
+    summary: &mut Summary,
+    book: &mut Bookkeeping,
+    spikes: &mut super::spike::SpikeDetector,
+    closed_strokes: &[bool],
+    p: &Pending,
+    sample: &Sample,
+    sink: &mut F,
+) -> bool
+where
+    F: FnMut(&Sample) -> ControlFlow<()>,
+{
+    record(task, summary, sample, &p.data);
+    spikes.add(
+        task,
+        sample,
+        &p.data,
+        p.demand,
+        p.velocity_jump,
+        p.pen_down != p.leaves_down,
+    );
+    let tcp = sample.tcp;
+    book.first_tcp.get_or_insert(tcp);
+    book.last_tcp = tcp;
+    let index = sample.index;
+    // A stroke starts where the step leaving a sample is drawn after a pen-up move (or
+    // at the start), and ends where a drawn step is followed by a pen-up move (or the end).
+    if p.leaves_down && (index == 0 || !p.pen_down) {
+        book.stroke_start_tcp = Some(tcp);
+    }
+    let stroke_ends = p.pen_down && (index == book.last_index || !p.leaves_down);
+    if stroke_ends && closed_strokes.get(sample.stroke - 1).copied().unwrap_or(false) {
+        if let Some(start) = book.stroke_start_tcp.take() {
+            book.closure_error = book.closure_error.max((tcp - start).norm());
+        }
+    }
+    sink(sample).is_break()
 }
 
 /// Adds one sample to the summary; `data` holds the sample's joint frames.

@@ -39,6 +39,143 @@ pub enum Warning {
         #[serde(rename = "gap_m")]
         gap: f64,
     },
+    /// An episode of joint speed or acceleration far above the run's typical level (see
+    /// [`crate::task::spike`]).
+    Spike {
+        /// Speed or acceleration.
+        quantity: SpikeQuantity,
+        /// 1-based joint of the peak.
+        joint: usize,
+        /// First spiking sample, s.
+        #[serde(rename = "start_time_s")]
+        start_time: f64,
+        /// Last spiking sample, s.
+        #[serde(rename = "end_time_s")]
+        end_time: f64,
+        /// Time of the peak, s.
+        #[serde(rename = "peak_time_s")]
+        peak_time: f64,
+        /// The peak value (signed), in `unit`.
+        peak: f64,
+        /// The typical level it stands out from (largest over the joints, median over the
+        /// samples before), in `unit`.
+        typical: f64,
+        /// `rad/s`, `m/s`, `rad/s^2` or `m/s^2`.
+        unit: &'static str,
+        /// What was found at the episode (empty: no cause identified).
+        causes: Vec<SpikeCause>,
+    },
+    /// More spike episodes than are listed one by one.
+    MoreSpikes {
+        /// Episodes not listed.
+        episodes: usize,
+    },
+}
+
+/// What a [`Warning::Spike`] is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpikeQuantity {
+    /// Joint speed `|qd|`.
+    Speed,
+    /// Joint acceleration `|qdd|` (full dynamics).
+    Acceleration,
+}
+
+/// Which kind of singularity the Jacobian's least singular direction points to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Singularity {
+    /// Mostly a rotation is lost: aligned wrist axes.
+    Wrist,
+    /// A translation along the line from the shoulder to the pen: the arm stretched out, the
+    /// workspace edge.
+    Elbow,
+    /// Another translation: the wrist over the shoulder.
+    Shoulder,
+}
+
+impl Singularity {
+    fn describe(self) -> &'static str {
+        match self {
+            Singularity::Wrist => "wrist (aligned wrist axes)",
+            Singularity::Elbow => "elbow stretched out (workspace edge)",
+            Singularity::Shoulder => "shoulder",
+        }
+    }
+}
+
+/// One cause found at a spike episode.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "cause", rename_all = "snake_case")]
+pub enum SpikeCause {
+    /// The Jacobian nearly loses rank.
+    NearSingular {
+        /// Smallest singular value in the episode.
+        sigma_min: f64,
+        /// Its typical value before the episode.
+        typical_sigma_min: f64,
+        /// The kind of singularity.
+        singularity: Singularity,
+        /// 1-based joints of the motion along the lost direction.
+        joints: Vec<usize>,
+    },
+    /// A joint is beyond its position limit (positions are not clamped).
+    JointLimit {
+        /// 1-based joint.
+        joint: usize,
+        /// When it was first found beyond, s.
+        #[serde(rename = "time_s")]
+        time: f64,
+    },
+    /// The timing's velocity jumps at a segment end.
+    SegmentBoundary {
+        /// The segment end, s.
+        #[serde(rename = "time_s")]
+        time: f64,
+    },
+    /// The pen lifts off or touches down.
+    PenTransition {
+        /// The transition, s.
+        #[serde(rename = "time_s")]
+        time: f64,
+    },
+}
+
+impl fmt::Display for SpikeCause {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SpikeCause::NearSingular {
+                sigma_min,
+                typical_sigma_min,
+                singularity,
+                joints,
+            } => {
+                let joints: Vec<String> = joints.iter().map(ToString::to_string).collect();
+                write!(
+                    f,
+                    "near-singular Jacobian, {} (smallest singular value {sigma_min:.3e}, typically {typical_sigma_min:.3e}; joints {})",
+                    singularity.describe(),
+                    joints.join(", ")
+                )
+            }
+            SpikeCause::JointLimit { joint, time } => {
+                write!(
+                    f,
+                    "joint {joint} beyond its position limit (from t = {time:.3} s)"
+                )
+            }
+            SpikeCause::SegmentBoundary { time } => {
+                write!(
+                    f,
+                    "the path's velocity jumps at the segment end at t = {time:.3} s"
+                )
+            }
+            SpikeCause::PenTransition { time } => {
+                write!(f, "the pen lifts or lands at t = {time:.3} s")
+            }
+        }
+    }
 }
 
 impl fmt::Display for Warning {
@@ -66,6 +203,44 @@ impl fmt::Display for Warning {
                  timing with an acceleration limit for physical accelerations.",
             ),
             Warning::Violation(v) => f.write_str(&v.describe()),
+            Warning::Spike {
+                quantity,
+                joint,
+                start_time,
+                end_time,
+                peak_time,
+                peak,
+                typical,
+                unit,
+                causes,
+            } => {
+                let what = match quantity {
+                    SpikeQuantity::Speed => "speed",
+                    SpikeQuantity::Acceleration => "acceleration",
+                };
+                write!(
+                    f,
+                    "joint {what} spike from t = {start_time:.3} s to {end_time:.3} s: joint {joint} reaches \
+                     {peak:.4} {unit} at t = {peak_time:.3} s, typically {typical:.3e} {unit}; cause: "
+                )?;
+                if causes.is_empty() {
+                    f.write_str("not identified")?;
+                }
+                for (k, cause) in causes.iter().enumerate() {
+                    if k > 0 {
+                        f.write_str("; ")?;
+                    }
+                    write!(f, "{cause}")?;
+                }
+                if *quantity == SpikeQuantity::Acceleration {
+                    f.write_str(". The inertial torques there follow the spike")?;
+                }
+                Ok(())
+            }
+            Warning::MoreSpikes { episodes } => write!(
+                f,
+                "{episodes} more joint speed or acceleration spike episode(s), not listed"
+            ),
             Warning::OpenShape { gap } => write!(
                 f,
                 "the drawn shape does not close: the pen ends {:.3} mm from where it started",

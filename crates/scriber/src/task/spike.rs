@@ -1,0 +1,366 @@
+//! Joint speed and acceleration spikes: samples where a joint moves much faster than the
+//! run's own typical level, grouped into episodes and given a cause when one can be found.
+//!
+//! **What counts as a spike.** For every sample the level is the largest `|qd_i|` (speed)
+//! or `|qdd_i|` (acceleration, with full dynamics only: that is where accelerations make
+//! torques) over the joints. Its *typical level* is the median level of the last
+//! [`WINDOW`] samples that were not themselves spiking (a robust running level: one spike
+//! does not raise it, and it follows a drawing that speeds up slowly). A sample spikes when
+//! its level exceeds [`FACTOR`] times the typical level and an absolute floor
+//! ([`SPEED_FLOOR`], [`ACCELERATION_FLOOR`]), so an arm that barely moves does not warn on
+//! round-off. The first [`MIN_REFERENCE`] samples only set the typical level. Spiking
+//! samples less than [`QUIET_END`] quiet samples apart form one episode: its start and end
+//! time, its peak (value, joint, time) and its cause are one [`Warning::Spike`]; a rise that
+//! lasts [`WINDOW`] samples is a new level, not a spike, and restarts the typical level.
+//! The first [`MAX_LISTED`] episodes are listed; [`Warning::MoreSpikes`] counts the rest.
+//!
+//! **Causes**, all that apply ([`SpikeCause`]):
+//! - a near-singular Jacobian: the smallest singular value in the episode is below half its
+//!   typical value (the rate amplification `1/sigma_min` at least doubled) or below the
+//!   solver's threshold. The least singular direction `u = [v; w]` of `J` names the kind:
+//!   mostly a rotation (`|w| > |v|`): the wrist; mostly a translation along the line from
+//!   the shoulder (joint 2's origin) to the pen: the elbow stretched out, the workspace
+//!   edge; another translation: the shoulder. The joints named are those of the joint-space
+//!   direction `J^T u` (the motion that would give `u`) with at least 30 % of its size;
+//! - a joint beyond its position limit during the episode;
+//! - a segment end where the timing's velocity jumps (per-segment timing), at the
+//!   episode's first sample or the two before it;
+//! - a pen-up or pen-down transition there.
+
+use std::collections::VecDeque;
+
+use super::simulate::{Dynamics, Sample, Task};
+use super::warning::{Singularity, SpikeCause, SpikeQuantity, Warning};
+use crate::model::{Data, JointKind};
+
+/// A sample spikes above this many times the typical level.
+pub const FACTOR: f64 = 10.0;
+/// Joint speeds below this never spike, rad/s (or m/s).
+pub const SPEED_FLOOR: f64 = 0.05;
+/// Joint accelerations below this never spike, rad/s^2 (or m/s^2).
+pub const ACCELERATION_FLOOR: f64 = 0.5;
+/// Quiet samples over which the typical level is the median.
+pub const WINDOW: usize = 512;
+/// Samples needed before the typical level is trusted.
+pub const MIN_REFERENCE: usize = 8;
+/// Quiet samples that end an episode.
+pub const QUIET_END: usize = 3;
+/// Episodes listed one by one.
+pub const MAX_LISTED: usize = 8;
+/// The typical level is recomputed every this many quiet samples (the median costs `WINDOW`).
+const REFRESH: usize = 16;
+
+/// Finds the spike episodes of a run, one sample at a time (memory bounded by [`WINDOW`]).
+pub(crate) struct SpikeDetector {
+    channels: Vec<Channel>,
+    /// Whether each of the last two samples was a velocity jump or a pen transition, with
+    /// its time: a difference quotient spikes at the sample after the jump.
+    recent_jumps: VecDeque<(f64, bool, bool)>,
+    listed: Vec<Warning>,
+    more: usize,
+    singular_threshold: f64,
+}
+
+struct Channel {
+    quantity: SpikeQuantity,
+    floor: f64,
+    levels: VecDeque<f64>,
+    sigmas: VecDeque<f64>,
+    typical: Option<(f64, f64)>,
+    since_refresh: usize,
+    open: Option<Episode>,
+}
+
+struct Episode {
+    start_time: f64,
+    end_time: f64,
+    peak: f64,
+    peak_joint: usize,
+    peak_time: f64,
+    typical: f64,
+    typical_sigma: f64,
+    samples: usize,
+    quiet: usize,
+    singular: Option<(f64, Singularity, Vec<usize>)>,
+    joint_limit: Option<(usize, f64)>,
+    boundary: Option<f64>,
+    pen: Option<f64>,
+}
+
+fn median(values: &VecDeque<f64>) -> f64 {
+    let mut sorted: Vec<f64> = values.iter().copied().collect();
+    let middle = sorted.len() / 2;
+    *sorted.select_nth_unstable_by(middle, f64::total_cmp).1
+}
+
+/// The kind of the Jacobian's least singular direction and the joints that would move along
+/// it (see the module docs).
+fn classify(data: &Data) -> (Singularity, Vec<usize>) {
+    let j = &data.jacobian;
+    let gram = nalgebra::Matrix6::from_iterator((j * j.transpose()).iter().copied());
+    let eigen = nalgebra::SymmetricEigen::new(gram);
+    let k = eigen.eigenvalues.imin();
+    let u = eigen.eigenvectors.column(k);
+    let (linear, angular) = (u.fixed_rows::<3>(0).into_owned(), u.fixed_rows::<3>(3).norm());
+    let kind = if angular > linear.norm() {
+        Singularity::Wrist
+    } else {
+        let shoulder = data
+            .base_from_joint
+            .get(1)
+            .or(data.base_from_joint.first())
+            .map(|t| t.translation)
+            .unwrap_or_default();
+        let radial = (data.base_from_tcp.translation - shoulder).try_normalize(1e-12);
+        match radial {
+            Some(r) if (linear.normalize().dot(&r)).abs() > 0.7 => Singularity::Elbow,
+            _ => Singularity::Shoulder,
+        }
+    };
+    let motion: Vec<f64> = (0..j.ncols())
+        .map(|i| (0..6).map(|r| j[(r, i)] * u[r]).sum::<f64>())
+        .collect();
+    let size = motion.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let joints = motion
+        .iter()
+        .enumerate()
+        .filter(|(_, x)| x.abs() >= 0.3 * size)
+        .map(|(i, _)| i + 1)
+        .collect();
+    (kind, joints)
+}
+
+impl SpikeDetector {
+    pub(crate) fn new(task: &Task) -> Self {
+        let mut channels = vec![Channel::new(SpikeQuantity::Speed, SPEED_FLOOR)];
+        if task.dynamics == Dynamics::Full {
+            channels.push(Channel::new(SpikeQuantity::Acceleration, ACCELERATION_FLOOR));
+        }
+        SpikeDetector {
+            channels,
+            recent_jumps: VecDeque::with_capacity(3),
+            listed: Vec::new(),
+            more: 0,
+            singular_threshold: task.solve.singular_threshold,
+        }
+    }
+
+    /// Adds one finished sample; `data` holds its kinematics and Jacobian, `velocity_jump`
+    /// and `pen_transition` say whether the timing's velocity jumps or the pen lifts or
+    /// lands there.
+    pub(crate) fn add(
+        &mut self,
+        task: &Task,
+        sample: &Sample,
+        data: &Data,
+        demand: (f64, f64),
+        velocity_jump: bool,
+        pen_transition: bool,
+    ) {
+        if self.recent_jumps.len() == 3 {
+            self.recent_jumps.pop_front();
+        }
+        self.recent_jumps
+            .push_back((sample.time, velocity_jump, pen_transition));
+        let outside_limit = task.model.joints().iter().enumerate().find_map(|(i, joint)| {
+            let [lo, hi] = joint.limits?;
+            (sample.q[i] < lo || sample.q[i] > hi).then_some(i + 1)
+        });
+        let jump_nearby = self.recent_jumps.iter().any(|j| j.1);
+        // What a well-conditioned Jacobian asks of the joints, times its typical 1/sigma_min:
+        // |qd| <= |v| / sigma and |qdd| <= (|a| + |Jdot qd|) / sigma, |Jdot qd| ~ r |qd|^2.
+        let lever = data
+            .base_from_joint
+            .first()
+            .map_or(0.0, |t| (data.base_from_tcp.translation - t.translation).norm());
+        let qd_size = sample.qd.iter().map(|x| x * x).sum::<f64>().sqrt();
+        for c in 0..self.channels.len() {
+            let (values, demand) = match self.channels[c].quantity {
+                SpikeQuantity::Speed => (sample.qd, demand.0),
+                SpikeQuantity::Acceleration => (sample.qdd, demand.1 + lever * qd_size * qd_size),
+            };
+            let (joint, value) = values
+                .iter()
+                .copied()
+                .enumerate()
+                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+                .unwrap_or((0, 0.0));
+            let closed = self.channels[c].add(
+                sample,
+                data,
+                joint,
+                value,
+                demand,
+                jump_nearby,
+                outside_limit,
+                &self.recent_jumps,
+                self.singular_threshold,
+            );
+            if let Some(episode) = closed {
+                self.list(task, self.channels[c].quantity, episode);
+            }
+        }
+    }
+
+    fn list(&mut self, task: &Task, quantity: SpikeQuantity, e: Episode) {
+        if self.listed.len() >= MAX_LISTED {
+            self.more += 1;
+            return;
+        }
+        let kind = task.model.joints()[e.peak_joint].kind;
+        let unit = match (quantity, kind) {
+            (SpikeQuantity::Speed, JointKind::Revolute) => "rad/s",
+            (SpikeQuantity::Speed, JointKind::Prismatic) => "m/s",
+            (SpikeQuantity::Acceleration, JointKind::Revolute) => "rad/s^2",
+            (SpikeQuantity::Acceleration, JointKind::Prismatic) => "m/s^2",
+        };
+        let mut causes = Vec::new();
+        if let Some((sigma_min, singularity, joints)) = e.singular {
+            causes.push(SpikeCause::NearSingular {
+                sigma_min,
+                typical_sigma_min: e.typical_sigma,
+                singularity,
+                joints,
+            });
+        }
+        if let Some((joint, time)) = e.joint_limit {
+            causes.push(SpikeCause::JointLimit { joint, time });
+        }
+        if let Some(time) = e.boundary {
+            causes.push(SpikeCause::SegmentBoundary { time });
+        }
+        if let Some(time) = e.pen {
+            causes.push(SpikeCause::PenTransition { time });
+        }
+        self.listed.push(Warning::Spike {
+            quantity,
+            joint: e.peak_joint + 1,
+            start_time: e.start_time,
+            end_time: e.end_time,
+            peak_time: e.peak_time,
+            peak: e.peak,
+            typical: e.typical,
+            unit,
+            causes,
+        });
+    }
+
+    /// Closes an episode still open at the end and adds the warnings.
+    pub(crate) fn finish(mut self, task: &Task, warnings: &mut Vec<Warning>) {
+        for c in 0..self.channels.len() {
+            if let Some(episode) = self.channels[c].open.take() {
+                self.list(task, self.channels[c].quantity, episode);
+            }
+        }
+        warnings.append(&mut self.listed);
+        if self.more > 0 {
+            warnings.push(Warning::MoreSpikes { episodes: self.more });
+        }
+    }
+}
+
+impl Channel {
+    fn new(quantity: SpikeQuantity, floor: f64) -> Self {
+        Channel {
+            quantity,
+            floor,
+            levels: VecDeque::with_capacity(WINDOW),
+            sigmas: VecDeque::with_capacity(WINDOW),
+            typical: None,
+            since_refresh: 0,
+            open: None,
+        }
+    }
+
+    fn add_quiet(&mut self, level: f64, sigma: f64) {
+        if self.levels.len() == WINDOW {
+            self.levels.pop_front();
+            self.sigmas.pop_front();
+        }
+        self.levels.push_back(level);
+        self.sigmas.push_back(sigma);
+        self.since_refresh += 1;
+        let count = self.levels.len();
+        if count >= MIN_REFERENCE && (self.typical.is_none() || self.since_refresh >= REFRESH) {
+            self.typical = Some((median(&self.levels), median(&self.sigmas)));
+            self.since_refresh = 0;
+        }
+    }
+
+    /// Adds one sample's peak `value` (at 0-based `joint`); returns an episode it closes.
+    #[allow(clippy::too_many_arguments)]
+    fn add(
+        &mut self,
+        sample: &Sample,
+        data: &Data,
+        joint: usize,
+        value: f64,
+        demand: f64,
+        jump_nearby: bool,
+        outside_limit: Option<usize>,
+        recent_jumps: &VecDeque<(f64, bool, bool)>,
+        singular_threshold: f64,
+    ) -> Option<Episode> {
+        let level = value.abs();
+        let spiking = match self.typical {
+            Some((typical, typical_sigma)) => {
+                let explained = demand / typical_sigma;
+                level > self.floor && level > FACTOR * typical && (level > FACTOR * explained || jump_nearby)
+            }
+            None => false,
+        };
+        let time = sample.time;
+        if spiking {
+            let (typical, typical_sigma) = self.typical.unwrap_or_default();
+            let e = self.open.get_or_insert_with(|| Episode {
+                start_time: time,
+                end_time: time,
+                peak: 0.0,
+                peak_joint: joint,
+                peak_time: time,
+                typical,
+                typical_sigma,
+                samples: 0,
+                quiet: 0,
+                singular: None,
+                joint_limit: None,
+                // A jump at the episode's start or the two samples before it.
+                boundary: recent_jumps.iter().find(|j| j.1).map(|j| j.0),
+                pen: recent_jumps.iter().find(|j| j.2).map(|j| j.0),
+            });
+            e.end_time = time;
+            e.samples += 1;
+            e.quiet = 0;
+            if level > e.peak.abs() {
+                e.peak = value;
+                e.peak_joint = joint;
+                e.peak_time = time;
+            }
+            let near = sample.sigma_min < 0.5 * e.typical_sigma || sample.sigma_min < singular_threshold;
+            if near && e.singular.as_ref().is_none_or(|s| sample.sigma_min < s.0) {
+                let (kind, joints) = classify(data);
+                e.singular = Some((sample.sigma_min, kind, joints));
+            }
+            if e.joint_limit.is_none() {
+                e.joint_limit = outside_limit.map(|j| (j, time));
+            }
+            if e.samples >= WINDOW {
+                // Not a spike but a new level: start the typical level again from it.
+                self.open = None;
+                self.levels.clear();
+                self.sigmas.clear();
+                self.typical = None;
+                self.add_quiet(level, sample.sigma_min);
+            }
+            return None;
+        }
+        self.add_quiet(level, sample.sigma_min);
+        if let Some(e) = self.open.as_mut() {
+            e.quiet += 1;
+            if e.quiet >= QUIET_END {
+                return self.open.take();
+            }
+        }
+        None
+    }
+}
