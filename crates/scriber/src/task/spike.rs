@@ -3,25 +3,34 @@
 //!
 //! **What counts as a spike.** For every sample the level is the largest `|qd_i|` (speed)
 //! or `|qdd_i|` (acceleration, with full dynamics only: that is where accelerations make
-//! torques) over the joints. Its *typical level* is the median level of the last
-//! [`WINDOW`] samples that were not themselves spiking (a robust running level: one spike
-//! does not raise it, and it follows a drawing that speeds up slowly). A sample spikes when
-//! its level exceeds [`FACTOR`] times the typical level and an absolute floor
-//! ([`SPEED_FLOOR`], [`ACCELERATION_FLOOR`]), so an arm that barely moves does not warn on
-//! round-off. The first [`MIN_REFERENCE`] samples only set the typical level. Spiking
-//! samples less than [`QUIET_END`] quiet samples apart form one episode: its start and end
-//! time, its peak (value, joint, time) and its cause are one [`Warning::Spike`]; a rise that
-//! lasts [`WINDOW`] samples is a new level, not a spike, and restarts the typical level.
-//! The first [`MAX_LISTED`] episodes are listed; [`Warning::MoreSpikes`] counts the rest.
+//! torques) over the joints. Its *typical level* is the median level of the run's samples so
+//! far that were not themselves spiking (robust: one spike does not raise it; kept as a
+//! histogram of 1/32 decade bins, so memory does not grow with the run), and likewise the
+//! typical smallest singular value `sigma_typ`. A sample spikes when its level exceeds
+//! - an absolute floor ([`SPEED_FLOOR`], [`ACCELERATION_FLOOR`]), so an arm that barely moves
+//!   does not warn on round-off,
+//! - [`FACTOR`] times the typical level, and
+//! - [`EXPLAINED_FACTOR`] times what the path itself asks through a Jacobian as well
+//!   conditioned as usual: `|v| / sigma_typ` for speeds, `(|a| + r |qd|^2) / sigma_typ` for
+//!   accelerations (`v`, `a` the ideal path's velocity and acceleration on either side of
+//!   the sample, `r |qd|^2` the size of `Jdot qd` with `r` the pen's distance from the
+//!   base), so the accelerations a speed profile asks for at its corners are not spikes;
+//!   this third test is waived within two samples of a velocity jump of the timing.
+//!
+//! The first [`MIN_REFERENCE`] samples only set the typical level. Spiking samples less
+//! than [`QUIET_END`] quiet samples apart form one episode: its start and end time, its peak
+//! (value, joint, time) and its causes are one [`Warning::Spike`]. The first [`MAX_LISTED`]
+//! episodes are listed; [`Warning::MoreSpikes`] counts the rest.
 //!
 //! **Causes**, all that apply ([`SpikeCause`]):
 //! - a near-singular Jacobian: the smallest singular value in the episode is below half its
 //!   typical value (the rate amplification `1/sigma_min` at least doubled) or below the
-//!   solver's threshold. The least singular direction `u = [v; w]` of `J` names the kind:
-//!   mostly a rotation (`|w| > |v|`): the wrist; mostly a translation along the line from
-//!   the shoulder (joint 2's origin) to the pen: the elbow stretched out, the workspace
-//!   edge; another translation: the shoulder. The joints named are those of the joint-space
-//!   direction `J^T u` (the motion that would give `u`) with at least 30 % of its size;
+//!   solver's threshold. With `u = [v; w]` the least singular direction of `J` and `J^T u`
+//!   the joint motion that would give it (the right singular vector, scaled): more than
+//!   half of `|J^T u|^2` on the last three joints: the wrist; else `v` along the line from
+//!   the shoulder (joint 2's origin) to the pen (|cos| > 0.7): the elbow stretched out, the
+//!   workspace edge; else the shoulder. The joints named are those with at least 30 % of
+//!   `|J^T u|`;
 //! - a joint beyond its position limit during the episode;
 //! - a segment end where the timing's velocity jumps (per-segment timing), at the
 //!   episode's first sample or the two before it;
@@ -33,24 +42,24 @@ use super::simulate::{Dynamics, Sample, Task};
 use super::warning::{Singularity, SpikeCause, SpikeQuantity, Warning};
 use crate::model::{Data, JointKind};
 
-/// A sample spikes above this many times the typical level.
-pub const FACTOR: f64 = 10.0;
+/// A sample spikes above this many times the typical level ...
+pub const FACTOR: f64 = 5.0;
+/// ... and this many times what the path asks through the typical Jacobian.
+pub const EXPLAINED_FACTOR: f64 = 3.0;
 /// Joint speeds below this never spike, rad/s (or m/s).
 pub const SPEED_FLOOR: f64 = 0.05;
 /// Joint accelerations below this never spike, rad/s^2 (or m/s^2).
 pub const ACCELERATION_FLOOR: f64 = 0.5;
-/// Quiet samples over which the typical level is the median.
-pub const WINDOW: usize = 512;
 /// Samples needed before the typical level is trusted.
 pub const MIN_REFERENCE: usize = 8;
 /// Quiet samples that end an episode.
 pub const QUIET_END: usize = 3;
 /// Episodes listed one by one.
 pub const MAX_LISTED: usize = 8;
-/// The typical level is recomputed every this many quiet samples (the median costs `WINDOW`).
+/// The typical level is recomputed every this many quiet samples.
 const REFRESH: usize = 16;
 
-/// Finds the spike episodes of a run, one sample at a time (memory bounded by [`WINDOW`]).
+/// Finds the spike episodes of a run, one sample at a time, in fixed memory.
 pub(crate) struct SpikeDetector {
     channels: Vec<Channel>,
     /// Whether each of the last two samples was a velocity jump or a pen transition, with
@@ -64,11 +73,59 @@ pub(crate) struct SpikeDetector {
 struct Channel {
     quantity: SpikeQuantity,
     floor: f64,
-    levels: VecDeque<f64>,
-    sigmas: VecDeque<f64>,
+    levels: LogHistogram,
+    sigmas: LogHistogram,
     typical: Option<(f64, f64)>,
     since_refresh: usize,
     open: Option<Episode>,
+}
+
+/// Counts of positive values in bins of 1/32 decade from 1e-12 to 1e6 (values outside go to
+/// the end bins): a median to 7 % in fixed memory, however long the run.
+struct LogHistogram {
+    counts: Vec<u64>,
+    total: u64,
+}
+
+impl LogHistogram {
+    const LOWEST: f64 = -12.0;
+    const PER_DECADE: f64 = 32.0;
+    const BINS: usize = 18 * 32;
+
+    fn new() -> Self {
+        LogHistogram {
+            counts: vec![0; Self::BINS],
+            total: 0,
+        }
+    }
+
+    fn add(&mut self, value: f64) {
+        let position = (value.log10() - Self::LOWEST) * Self::PER_DECADE;
+        // NaN and values below the range (zero too) count in the first bin.
+        let bin = if position >= 0.0 {
+            (position as usize).min(Self::BINS - 1)
+        } else {
+            0
+        };
+        self.counts[bin] += 1;
+        self.total += 1;
+    }
+
+    /// The median's bin, as its geometric centre (0 for the first bin).
+    fn median(&self) -> f64 {
+        let half = self.total.div_ceil(2);
+        let mut seen = 0;
+        for (bin, &count) in self.counts.iter().enumerate() {
+            seen += count;
+            if seen >= half {
+                if bin == 0 {
+                    return 0.0;
+                }
+                return 10f64.powf(Self::LOWEST + (bin as f64 + 0.5) / Self::PER_DECADE);
+            }
+        }
+        0.0
+    }
 }
 
 struct Episode {
@@ -87,12 +144,6 @@ struct Episode {
     pen: Option<f64>,
 }
 
-fn median(values: &VecDeque<f64>) -> f64 {
-    let mut sorted: Vec<f64> = values.iter().copied().collect();
-    let middle = sorted.len() / 2;
-    *sorted.select_nth_unstable_by(middle, f64::total_cmp).1
-}
-
 /// The kind of the Jacobian's least singular direction and the joints that would move along
 /// it (see the module docs).
 fn classify(data: &Data) -> (Singularity, Vec<usize>) {
@@ -101,8 +152,19 @@ fn classify(data: &Data) -> (Singularity, Vec<usize>) {
     let eigen = nalgebra::SymmetricEigen::new(gram);
     let k = eigen.eigenvalues.imin();
     let u = eigen.eigenvectors.column(k);
-    let (linear, angular) = (u.fixed_rows::<3>(0).into_owned(), u.fixed_rows::<3>(3).norm());
-    let kind = if angular > linear.norm() {
+    let linear = u.fixed_rows::<3>(0).into_owned();
+    // The joint motion that would move the TCP along u (J^T u = sigma times the right
+    // singular vector).
+    let motion: Vec<f64> = (0..j.ncols())
+        .map(|i| (0..6).map(|r| j[(r, i)] * u[r]).sum::<f64>())
+        .collect();
+    let size2 = motion.iter().map(|x| x * x).sum::<f64>();
+    let wrist_share = if motion.len() >= 6 {
+        motion[motion.len() - 3..].iter().map(|x| x * x).sum::<f64>() / size2
+    } else {
+        0.0
+    };
+    let kind = if wrist_share > 0.5 {
         Singularity::Wrist
     } else {
         let shoulder = data
@@ -112,15 +174,12 @@ fn classify(data: &Data) -> (Singularity, Vec<usize>) {
             .map(|t| t.translation)
             .unwrap_or_default();
         let radial = (data.base_from_tcp.translation - shoulder).try_normalize(1e-12);
-        match radial {
-            Some(r) if (linear.normalize().dot(&r)).abs() > 0.7 => Singularity::Elbow,
+        match (radial, linear.try_normalize(1e-12)) {
+            (Some(r), Some(l)) if l.dot(&r).abs() > 0.7 => Singularity::Elbow,
             _ => Singularity::Shoulder,
         }
     };
-    let motion: Vec<f64> = (0..j.ncols())
-        .map(|i| (0..6).map(|r| j[(r, i)] * u[r]).sum::<f64>())
-        .collect();
-    let size = motion.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let size = size2.sqrt();
     let joints = motion
         .iter()
         .enumerate()
@@ -162,10 +221,13 @@ impl SpikeDetector {
         }
         self.recent_jumps
             .push_back((sample.time, velocity_jump, pen_transition));
-        let outside_limit = task.model.joints().iter().enumerate().find_map(|(i, joint)| {
-            let [lo, hi] = joint.limits?;
-            (sample.q[i] < lo || sample.q[i] > hi).then_some(i + 1)
-        });
+        let joints = task.model.joints();
+        let outside = |i: usize| {
+            joints[i]
+                .limits
+                .is_some_and(|[lo, hi]| sample.q[i] < lo || sample.q[i] > hi)
+        };
+        let any_outside = (0..joints.len()).find(|&i| outside(i));
         let jump_nearby = self.recent_jumps.iter().any(|j| j.1);
         // What a well-conditioned Jacobian asks of the joints, times its typical 1/sigma_min:
         // |qd| <= |v| / sigma and |qdd| <= (|a| + |Jdot qd|) / sigma, |Jdot qd| ~ r |qd|^2.
@@ -192,7 +254,12 @@ impl SpikeDetector {
                 value,
                 demand,
                 jump_nearby,
-                outside_limit,
+                // The spiking joint's own limit first.
+                if outside(joint) {
+                    Some(joint + 1)
+                } else {
+                    any_outside.map(|i| i + 1)
+                },
                 &self.recent_jumps,
                 self.singular_threshold,
             );
@@ -264,8 +331,8 @@ impl Channel {
         Channel {
             quantity,
             floor,
-            levels: VecDeque::with_capacity(WINDOW),
-            sigmas: VecDeque::with_capacity(WINDOW),
+            levels: LogHistogram::new(),
+            sigmas: LogHistogram::new(),
             typical: None,
             since_refresh: 0,
             open: None,
@@ -273,16 +340,13 @@ impl Channel {
     }
 
     fn add_quiet(&mut self, level: f64, sigma: f64) {
-        if self.levels.len() == WINDOW {
-            self.levels.pop_front();
-            self.sigmas.pop_front();
-        }
-        self.levels.push_back(level);
-        self.sigmas.push_back(sigma);
+        self.levels.add(level);
+        self.sigmas.add(sigma);
         self.since_refresh += 1;
-        let count = self.levels.len();
-        if count >= MIN_REFERENCE && (self.typical.is_none() || self.since_refresh >= REFRESH) {
-            self.typical = Some((median(&self.levels), median(&self.sigmas)));
+        if self.levels.total >= MIN_REFERENCE as u64
+            && (self.typical.is_none() || self.since_refresh >= REFRESH)
+        {
+            self.typical = Some((self.levels.median(), self.sigmas.median()));
             self.since_refresh = 0;
         }
     }
@@ -343,14 +407,6 @@ impl Channel {
             }
             if e.joint_limit.is_none() {
                 e.joint_limit = outside_limit.map(|j| (j, time));
-            }
-            if e.samples >= WINDOW {
-                // Not a spike but a new level: start the typical level again from it.
-                self.open = None;
-                self.levels.clear();
-                self.sigmas.clear();
-                self.typical = None;
-                self.add_quiet(level, sample.sigma_min);
             }
             return None;
         }
