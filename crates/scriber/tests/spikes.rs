@@ -166,7 +166,7 @@ fn a_wrist_flip_warns_of_a_speed_spike_from_the_wrist_at_the_predicted_time() {
         })
         .collect();
     assert_eq!(speed.len(), 1, "{:#?}", summary.warnings);
-    let (joint, start, end, peak_time, peak, typical, causes) = speed[0].clone();
+    let (joint, start, end, peak_time, peak, typical, causes) = speed[0];
     assert!([4, 6].contains(&joint), "joint {joint}");
     assert!(start < predicted && predicted < end, "{start} {predicted} {end}");
     let dt = rows[1].time - rows[0].time;
