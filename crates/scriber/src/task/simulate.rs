@@ -1008,6 +1008,27 @@ mod tests {
         }
     }
 
+    /// The three-point weights differentiate any quadratic exactly at each of its three
+    /// (unequally spaced) nodes, to round-off; for a cubic the first derivative at the middle
+    /// node is off by `q''' a b / 6`, the second-order error the module docs state.
+    #[test]
+    fn three_point_weights_are_exact_for_quadratics_and_second_order_for_cubics() {
+        let (a, b) = (0.013, 0.007);
+        let quadratic = |t: f64| 0.3 - 1.7 * t + 2.9 * t * t;
+        for (offsets, at) in [([0.0, a, a + b], 0), ([-a, 0.0, b], 1), ([-(a + b), -b, 0.0], 2)] {
+            let (first, second) = three_point_weights(offsets, at);
+            let d1: f64 = (0..3).map(|m| first[m] * quadratic(offsets[m])).sum();
+            let d2: f64 = (0..3).map(|m| second[m] * quadratic(offsets[m])).sum();
+            assert!((d1 + 1.7).abs() < 1e-12, "{at}: {d1}");
+            assert!((d2 - 5.8).abs() < 1e-9, "{at}: {d2}");
+        }
+        // The quadratic through t^3 at (-a, 0, b) has slope a b at 0: error q''' a b / 6.
+        let nodes = [-a, 0.0, b];
+        let (first, _) = three_point_weights(nodes, 1);
+        let d1: f64 = (0..3).map(|m| first[m] * nodes[m].powi(3)).sum();
+        assert!((d1 - a * b).abs() < 1e-15, "{d1}");
+    }
+
     #[test]
     fn solver_and_dynamics_serialise_as_the_scenario_files_spell_them() {
         let closed = Integrator::ClosedLoop {

@@ -405,8 +405,12 @@ impl Channel {
                 let (kind, joints) = classify(data);
                 e.singular = Some((sample.sigma_min, kind, joints));
             }
-            if e.joint_limit.is_none() {
-                e.joint_limit = outside_limit.map(|j| (j, time));
+            // The first joint found beyond its limit, or later the spiking joint's own.
+            let own = outside_limit == Some(joint + 1);
+            if e.joint_limit.is_none() || (own && e.joint_limit.is_some_and(|(j, _)| j != joint + 1)) {
+                if let Some(j) = outside_limit {
+                    e.joint_limit = Some((j, time));
+                }
             }
             return None;
         }
@@ -418,5 +422,33 @@ impl Channel {
             }
         }
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The histogram's median is the sample median to within its bin (1/32 decade), and
+    /// zero when most values are zero.
+    #[test]
+    fn the_histogram_median_is_the_median_to_within_a_bin() {
+        let mut h = LogHistogram::new();
+        let values: Vec<f64> = (1..=1001).map(|k| 1e-3 * k as f64).collect();
+        for &v in values.iter().rev() {
+            h.add(v);
+        }
+        let median = h.median();
+        let exact = values[500];
+        let bin = 10f64.powf(1.0 / 32.0);
+        assert!(
+            median / exact < bin && exact / median < bin,
+            "{median} vs {exact}"
+        );
+        let mut zeros = LogHistogram::new();
+        for v in [0.0, 0.0, 0.0, 1.0, 2.0] {
+            zeros.add(v);
+        }
+        assert_eq!(zeros.median(), 0.0);
     }
 }
