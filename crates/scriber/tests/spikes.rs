@@ -382,3 +382,49 @@ fn a_spike_serialises_its_times_causes_and_unit() {
     assert_eq!(json["causes"][0]["cause"], "near_singular");
     assert_eq!(json["causes"][0]["singularity"], "wrist");
 }
+
+/// Per-segment timing turns a corner at full speed: the path's velocity jumps at t = 5 s
+/// (the end of the first of two 5 s segments), the joint accelerations of full dynamics
+/// spike over the samples whose three-point stencil straddles it, and the warning names the
+/// segment end at exactly that time. With quasi-static torques accelerations are not
+/// checked, and the speeds (same size before and after) do not spike.
+#[test]
+fn a_corner_at_full_speed_is_an_acceleration_spike_at_the_segment_end() {
+    let text = wrist_flip_text("ur3", -60.0)
+        .replace(
+            "shape = \"line\"\nfrom = [0.0, 0.0]\nto = [0.2, 0.0]",
+            "shape = \"polyline\"\npoints = [[0.0, 0.0], [0.05, 0.0], [0.05, 0.05]]",
+        )
+        .replace("segment_duration = 10.0", "segment_duration = 5.0")
+        .replace("samples_per_segment = 2000", "samples_per_segment = 500");
+    let (summary, _) = run(&scenario(&text));
+    let spikes = spike_warnings(&summary);
+    assert_eq!(spikes.len(), 1, "{:#?}", summary.warnings);
+    let Warning::Spike {
+        quantity,
+        start_time,
+        end_time,
+        causes,
+        ..
+    } = spikes[0]
+    else {
+        panic!("{}", spikes[0])
+    };
+    assert_eq!(*quantity, SpikeQuantity::Acceleration);
+    assert!(
+        (*start_time - 5.0).abs() < 0.011 && (*end_time - 5.0).abs() < 0.011,
+        "{}",
+        spikes[0]
+    );
+    assert!(
+        causes.contains(&SpikeCause::SegmentBoundary { time: 5.0 }),
+        "{}",
+        spikes[0]
+    );
+    assert!(near_singular(causes).is_none(), "{}", spikes[0]);
+    assert!(summary.warnings.contains(&Warning::AccelerationSpike));
+
+    let quasi_static = text.replace("dynamics = \"full\"", "dynamics = \"quasi-static\"");
+    let (summary, _) = run(&scenario(&quasi_static));
+    assert!(spike_warnings(&summary).is_empty(), "{:#?}", summary.warnings);
+}
