@@ -31,8 +31,12 @@ fn main() -> ExitCode {
     }
 }
 
-/// The longest line printed for an error, characters; longer ones are cut.
-const MAX_LINE_CHARS: usize = 300;
+/// The longest line printed whole for an error, characters; longer ones lose their middle.
+const MAX_LINE_CHARS: usize = 480;
+/// What a cut line keeps of its start and its end, characters: the start says where and
+/// what, the end usually what to do about it; with the note and a `  caused by: ` prefix
+/// the line stays within [`MAX_LINE_CHARS`].
+const CUT_KEEP: (usize, usize) = (280, 140);
 /// The most printed for an error, bytes; the rest is cut.
 const MAX_REPORT_BYTES: usize = 4096;
 
@@ -87,8 +91,13 @@ fn cut_line(line: &str) -> String {
     if count <= MAX_LINE_CHARS {
         return line.to_string();
     }
-    let kept: String = line.chars().take(MAX_LINE_CHARS).collect();
-    format!("{kept}... ({} more characters not shown)", count - MAX_LINE_CHARS)
+    let (head, tail) = CUT_KEEP;
+    let start: String = line.chars().take(head).collect();
+    let end: String = line.chars().skip(count - tail).collect();
+    format!(
+        "{start} ... ({} characters not shown) ... {end}",
+        count - head - tail
+    )
 }
 
 /// Lets `scriber ... | head` end quietly, as command-line tools do, instead of failing on a
@@ -144,9 +153,12 @@ mod tests {
         let printed = chain(&[&long]);
         assert!(printed.len() < MAX_LINE_CHARS + 100, "{}", printed.len());
         assert!(
-            printed.ends_with("... (199700 more characters not shown)"),
+            printed.contains(" ... (199580 characters not shown) ... "),
             "{printed}"
         );
+        // The end of a long line, where the advice usually is, is kept.
+        let advice = format!("{}: move the wall closer", "p".repeat(600));
+        assert!(chain(&[&advice]).ends_with("move the wall closer"));
         let many: String = (0..1000).map(|i| format!("line {i}\n")).collect();
         let printed = chain(&[&many]);
         assert!(printed.len() <= MAX_REPORT_BYTES + 40, "{}", printed.len());

@@ -102,8 +102,9 @@ fn every_catalogued_error_prints_what_the_catalogue_shows() {
     }
 }
 
-/// A message that quotes a pathological input is cut at the terminal: no line beyond 300
-/// characters (and the note saying how much was cut), no report beyond 4 KiB.
+/// A message that quotes a pathological input is cut at the terminal: no line beyond 480
+/// characters (its middle replaced by a note saying how much was cut), no report beyond
+/// 4 KiB.
 #[test]
 fn pathological_inputs_give_short_messages() {
     let huge = "x".repeat(200_000);
@@ -129,7 +130,7 @@ fn pathological_inputs_give_short_messages() {
         assert!(stderr.len() <= 4096 + 64, "{} bytes", stderr.len());
         for line in stderr.lines() {
             assert!(
-                line.chars().count() <= 300 + 45,
+                line.chars().count() <= 480,
                 "a line of {} characters",
                 line.chars().count()
             );
