@@ -4,7 +4,7 @@
 # toolchain: it installs cargo-fuzz when missing, and RUSTC_BOOTSTRAP=1 lets the stable
 # compiler take the nightly flags cargo-fuzz passes (coverage instrumentation).
 #
-#   scripts/fuzz-smoke.sh            # 20 s a target
+#   scripts/fuzz-smoke.sh            # 12 s a target, all five: about a minute of fuzzing
 #   FUZZ_SECONDS=300 scripts/fuzz-smoke.sh scenario svg   # longer, chosen targets
 #
 # Crashing inputs land in fuzz/artifacts/TARGET/; keep the ones worth keeping in
@@ -13,10 +13,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-seconds=${FUZZ_SECONDS:-20}
+seconds=${FUZZ_SECONDS:-12}
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-    targets=(scenario robot_file urdf svg)
+    targets=(scenario robot_file urdf svg simulate)
 fi
 export RUSTC_BOOTSTRAP=1
 
