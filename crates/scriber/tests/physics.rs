@@ -19,6 +19,9 @@
 //!   wrong sign, a lever arm about the wrong point) is of size `scale`, 1e8 times larger.
 //!   `H = 1e-5 ~ eps^(1/3)` is the step that balances the two error terms.
 
+mod common;
+
+use common::strategies::{trajectory, Draws};
 use proptest::prelude::*;
 use scriber::algorithm;
 use scriber::math::{Mat3, MatN, Vec3, VecN, Wrench};
@@ -187,47 +190,6 @@ fn all_models() -> Vec<Model> {
 // ---------------------------------------------------------------------------------------
 // Small numeric helpers (approx is not a dev-dependency)
 // ---------------------------------------------------------------------------------------
-
-/// A seeded SplitMix64 generator, so every run checks the same states.
-struct Rng(u64);
-
-impl Rng {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    fn vector(&mut self, n: usize, bound: f64) -> Vec<f64> {
-        (0..n).map(|_| self.uniform(-bound, bound)).collect()
-    }
-    /// Joint positions: any angle for revolute joints, a stroke of -0.2..0.4 m for prismatic.
-    fn q(&mut self, model: &Model) -> Vec<f64> {
-        model
-            .joints()
-            .iter()
-            .map(|j| match j.kind {
-                JointKind::Revolute => self.uniform(-PI, PI),
-                JointKind::Prismatic => self.uniform(-0.2, 0.4),
-            })
-            .collect()
-    }
-    fn wrench(&mut self) -> Wrench {
-        let mut w = [0.0; 6];
-        for (k, x) in w.iter_mut().enumerate() {
-            *x = if k < 3 {
-                self.uniform(-20.0, 20.0)
-            } else {
-                self.uniform(-3.0, 3.0)
-            };
-        }
-        w
-    }
-}
 
 fn max_abs(v: impl IntoIterator<Item = f64>) -> f64 {
     v.into_iter().fold(0.0, |m, x| m.max(x.abs()))
@@ -640,65 +602,11 @@ fn check_kinetic_energy_of_bodies(model: &Model, q: &[f64], qd: &[f64]) {
     );
 }
 
-/// A smooth joint trajectory `q(t) = q0 + A sin(w t + phi)`.
-struct Trajectory {
-    q0: Vec<f64>,
-    amplitude: Vec<f64>,
-    frequency: Vec<f64>,
-    phase: Vec<f64>,
-}
-
-impl Trajectory {
-    fn random(model: &Model, rng: &mut Rng) -> Trajectory {
-        let q0 = rng.q(model);
-        let amplitude = model
-            .joints()
-            .iter()
-            .map(|j| match j.kind {
-                JointKind::Revolute => rng.uniform(0.2, 0.8),
-                JointKind::Prismatic => rng.uniform(0.05, 0.15),
-            })
-            .collect();
-        let n = model.dof();
-        Trajectory {
-            q0,
-            amplitude,
-            frequency: (0..n).map(|_| rng.uniform(0.5, 2.0)).collect(),
-            phase: (0..n).map(|_| rng.uniform(-PI, PI)).collect(),
-        }
-    }
-    fn map(&self, f: impl Fn(f64, f64, f64, f64) -> f64) -> Vec<f64> {
-        (0..self.q0.len())
-            .map(|i| f(self.q0[i], self.amplitude[i], self.frequency[i], self.phase[i]))
-            .collect()
-    }
-    fn q(&self, t: f64) -> Vec<f64> {
-        self.map(|q0, a, w, p| q0 + a * (w * t + p).sin())
-    }
-    fn qd(&self, t: f64) -> Vec<f64> {
-        self.map(|_, a, w, p| a * w * (w * t + p).cos())
-    }
-    fn qdd(&self, t: f64) -> Vec<f64> {
-        self.map(|_, a, w, p| -a * w * w * (w * t + p).sin())
-    }
-    /// Bound on `sum |qd_i|`.
-    fn speed(&self) -> f64 {
-        self.amplitude
-            .iter()
-            .zip(&self.frequency)
-            .map(|(a, w)| a * w)
-            .sum()
-    }
-    fn max_frequency(&self) -> f64 {
-        self.frequency.iter().copied().fold(0.0, f64::max)
-    }
-}
-
 /// Test 4: power balance along a trajectory, `qd . (tau - g) = dT/dt` without wrench, with
 /// `dT/dt` by central differences in time of `T(q(t), qd(t))`.
-fn check_power_balance(model: &Model, rng: &mut Rng) {
+fn check_power_balance(model: &Model, rng: &mut Draws) {
     let mut data = Data::new(model);
-    let path = Trajectory::random(model, rng);
+    let path = rng.draw(trajectory(model));
     // T is bounded by `inertia * speed^2 / 2`; each time derivative brings at most a factor of
     // `2 * max_frequency` (T is quadratic in the trajectory), so `|T'''| <= (2 w)^3 T_max` and
     // the central difference is good to `FINITE_DIFFERENCE * (1 + 2 w)^3 * T_max`.
@@ -808,7 +716,7 @@ fn assert_pose(what: &str, got: &Transform, want: &nalgebra::Matrix4<f64>, lengt
 
 #[test]
 fn forward_kinematics_is_the_product_of_dh_matrices() {
-    let mut rng = Rng(14);
+    let mut rng = Draws::seeded(14);
     for model in all_models() {
         let robot = model.description().unwrap().clone();
         let mut data = Data::new(&model);
@@ -837,7 +745,7 @@ fn forward_kinematics_is_the_product_of_dh_matrices() {
 
 #[test]
 fn jacobian_matches_finite_differences_on_every_model() {
-    let mut rng = Rng(1);
+    let mut rng = Draws::seeded(1);
     for model in all_models() {
         for _ in 0..10 {
             let q = rng.q(&model);
@@ -852,7 +760,7 @@ fn jacobian_matches_finite_differences_on_every_model() {
 
 #[test]
 fn gravity_is_rnea_at_rest_and_gradient_of_potential() {
-    let mut rng = Rng(2);
+    let mut rng = Draws::seeded(2);
     for model in all_models() {
         for _ in 0..10 {
             let q = rng.q(&model);
@@ -866,7 +774,7 @@ fn vertical_gravity_loads_no_torque_on_a_vertical_base_joint() {
     // UR3 joint 1 turns about base z, parallel to gravity: moving it changes no height.
     let model = ur3();
     let mut data = Data::new(model);
-    let mut rng = Rng(22);
+    let mut rng = Draws::seeded(22);
     let tol = ROUND_OFF * Scales::of(model).gravity;
     for _ in 0..20 {
         let q = rng.q(model);
@@ -885,7 +793,7 @@ fn vertical_gravity_loads_no_torque_on_a_vertical_base_joint() {
 
 #[test]
 fn rnea_is_mass_matrix_plus_nonlinear_effects_minus_jacobian_transpose_wrench() {
-    let mut rng = Rng(3);
+    let mut rng = Draws::seeded(3);
     for model in all_models() {
         for _ in 0..10 {
             let q = rng.q(&model);
@@ -899,7 +807,7 @@ fn rnea_is_mass_matrix_plus_nonlinear_effects_minus_jacobian_transpose_wrench() 
 
 #[test]
 fn mass_matrix_is_symmetric_positive_definite_and_matches_rnea_columns() {
-    let mut rng = Rng(4);
+    let mut rng = Draws::seeded(4);
     for model in all_models() {
         for _ in 0..10 {
             let q = rng.q(&model);
@@ -910,7 +818,7 @@ fn mass_matrix_is_symmetric_positive_definite_and_matches_rnea_columns() {
 
 #[test]
 fn velocity_terms_match_christoffel_symbols_of_the_mass_matrix() {
-    let mut rng = Rng(5);
+    let mut rng = Draws::seeded(5);
     for model in all_models() {
         for _ in 0..4 {
             let q = rng.q(&model);
@@ -926,7 +834,7 @@ fn velocity_terms_match_christoffel_symbols_of_the_mass_matrix() {
 
 #[test]
 fn kinetic_energy_from_mass_matrix_equals_sum_over_bodies() {
-    let mut rng = Rng(6);
+    let mut rng = Draws::seeded(6);
     for model in all_models() {
         for _ in 0..10 {
             let q = rng.q(&model);
@@ -938,7 +846,7 @@ fn kinetic_energy_from_mass_matrix_equals_sum_over_bodies() {
 
 #[test]
 fn power_balance_along_smooth_trajectories() {
-    let mut rng = Rng(7);
+    let mut rng = Draws::seeded(7);
     for model in all_models() {
         for _ in 0..3 {
             check_power_balance(&model, &mut rng);
@@ -1027,7 +935,7 @@ fn standard_to_modified(standard: &DhRobot) -> DhRobot {
 fn ur3_generalized() -> DhRobot {
     let mut robot = ur3_description();
     robot.name = "ur3-generalized".into();
-    let mut rng = Rng(55);
+    let mut rng = Draws::seeded(55);
     for joint in robot.joints.iter_mut() {
         joint.theta = rng.uniform(-1.0, 1.0);
         // Principal moments obeying the triangle inequality, rotated by a random rotation.
@@ -1057,7 +965,7 @@ fn ur3_generalized() -> DhRobot {
     robot
 }
 
-fn check_same_robot(standard: &Model, modified: &Model, standard_rows: &[DhJoint], rng: &mut Rng) {
+fn check_same_robot(standard: &Model, modified: &Model, standard_rows: &[DhJoint], rng: &mut Draws) {
     let n = standard.dof();
     assert_eq!(modified.dof(), n);
     let mut ds = Data::new(standard);
@@ -1138,7 +1046,7 @@ fn ur3_in_modified_dh_is_the_same_robot() {
     let lengths: Vec<f64> = modified.joints.iter().map(|j| j.a).collect();
     assert_eq!(alphas, [0.0, FRAC_PI_2, 0.0, 0.0, FRAC_PI_2, -FRAC_PI_2]);
     assert_eq!(lengths, [0.0, 0.0, -0.24365, -0.21325, 0.0, 0.0]);
-    let mut rng = Rng(8);
+    let mut rng = Draws::seeded(8);
     check_same_robot(
         &standard.to_model().unwrap(),
         &modified.to_model().unwrap(),
@@ -1149,7 +1057,7 @@ fn ur3_in_modified_dh_is_the_same_robot() {
 
 #[test]
 fn generalized_ur3_and_prismatic_arm_in_modified_dh_are_the_same_robots() {
-    let mut rng = Rng(9);
+    let mut rng = Draws::seeded(9);
     for standard in [ur3_generalized(), rpr_description(Convention::Standard)] {
         let modified = standard_to_modified(&standard);
         check_same_robot(
@@ -1299,7 +1207,7 @@ fn planar_2r(p: &Planar) -> Model {
 
 #[test]
 fn planar_2r_matches_closed_form_dynamics() {
-    let mut rng = Rng(10);
+    let mut rng = Draws::seeded(10);
     for p in [Planar::point_masses(), Planar::rods()] {
         let model = planar_2r(&p);
         let mut data = Data::new(&model);
@@ -1424,7 +1332,7 @@ fn vertical_lift(convention: Convention, alpha: f64, mass: f64) -> Model {
 #[test]
 fn vertical_prismatic_joint_lifts_its_weight_exactly() {
     let m = 2.5;
-    let mut rng = Rng(11);
+    let mut rng = Draws::seeded(11);
     for convention in [Convention::Standard, Convention::Modified] {
         let model = vertical_lift(convention, 0.0, m);
         let mut data = Data::new(&model);
@@ -1477,7 +1385,7 @@ fn vertical_prismatic_joint_lifts_its_weight_exactly() {
 
 #[test]
 fn prismatic_arms_pass_every_physics_check() {
-    let mut rng = Rng(12);
+    let mut rng = Draws::seeded(12);
     for model in [rpr_standard(), rpr_modified()] {
         assert_eq!(model.joints()[1].kind, JointKind::Prismatic);
         let mut data = Data::new(&model);
@@ -1508,7 +1416,7 @@ fn prismatic_arms_pass_every_physics_check() {
 
 #[test]
 fn sideways_gravity_is_gradient_of_potential_and_rnea_at_rest() {
-    let mut rng = Rng(13);
+    let mut rng = Draws::seeded(13);
     for gravity in [[G0, 0.0, 0.0], [0.0, -G0, 0.0], [3.1, -4.2, -7.7]] {
         let model = ur3_with_gravity(gravity);
         let mut robot = puma_description();

@@ -14,15 +14,34 @@
 //!   [`H`]` = 1e-5`: truncation `H^2/6 |f'''| <= 2e-11 * 7^(3/2) * length` plus cancellation
 //!   `~eps length / H = 2e-11 length`; we allow [`FINITE_DIFFERENCE`]` = 1e-8` (30x). A wrong
 //!   axis, sign or lever arm is off by `~length`.
+//! - The power balance `qd . (tau - g) = dT/dt` along a [`Trajectory`], `dT/dt` by a central
+//!   difference in time with step [`H`]: `T` is quadratic in the trajectory, each time
+//!   derivative brings at most `2 w_max`, so the truncation is `H^2/6 (2 w)^3 T_max` and
+//!   the cancellation `~eps T_max / H`; both below `FINITE_DIFFERENCE (1 + 2 w)^3 T_max`
+//!   with `T_max = inertia speed^2 / 2` (as in `physics.rs`). A missing Coriolis or
+//!   gyroscopic term is off by `~T_max w`.
+//! - Random drawings: the tolerance is the run's own `tracking_tolerance` (the solver's
+//!   default, 1 mm). Why it holds with margin: each step of length `dt` follows the path's
+//!   velocity at the step's start, so under an acceleration `a` (along the path, or `v^2/r`
+//!   around a curve) it falls `a dt^2 / 2` behind, and the feedback of gain `k` takes back
+//!   `k dt` of the error a step: the lag settles at `a dt / (2 k)`. With `a <= 0.25 m/s^2`
+//!   (0.2 m/s^2 along the path; 5 cm/s around 1 cm radii), `dt = 0.01 s` and the default
+//!   `k = 5/s`, that is 0.25 mm, a quarter of the tolerance. A wrong rate, sign or frame
+//!   leaves the path by centimetres.
 
 mod common;
 
-use common::strategies::{robot_and_state, State};
+use common::strategies::{robot, robot_and_state, small_shape, trajectory_of, State, Trajectory};
 use proptest::prelude::*;
 use scriber::algorithm;
 use scriber::math::{Mat3, VecN};
 use scriber::model::dh::DhRobot;
+use scriber::task::scenario::Scenario;
+use scriber::task::simulate::simulate;
 use scriber::{Data, JointKind, Model};
+use std::ops::ControlFlow;
+use std::path::Path;
+use std::sync::OnceLock;
 
 const ROUND_OFF: f64 = 1e-12;
 const FINITE_DIFFERENCE: f64 = 1e-8;
@@ -85,6 +104,91 @@ fn angular_rate(plus: &Mat3, minus: &Mat3, at: &Mat3, h: f64) -> [f64; 3] {
         (d[(0, 2)] - d[(2, 0)]) / 2.0,
         (d[(1, 0)] - d[(0, 1)]) / 2.0,
     ]
+}
+
+/// Bound on the entries of `M(q)`, kg m^2, for joint positions within `stroke` m of zero
+/// on prismatic joints: `mass length^2` plus the bodies' rotational inertia.
+fn inertia_scale(model: &Model, stroke: f64) -> f64 {
+    let chain: f64 = model
+        .joints()
+        .iter()
+        .map(|j| j.parent_from_joint.translation.norm() + j.joint_from_link.translation.norm())
+        .sum();
+    let prismatic = model
+        .joints()
+        .iter()
+        .filter(|j| j.kind == JointKind::Prismatic)
+        .count() as f64;
+    let com = max_abs(&model.bodies().iter().map(|b| b.com.norm()).collect::<Vec<_>>());
+    let length = 1.0 + chain + prismatic * stroke + model.joint_from_tcp().translation.norm() + com;
+    let rotational: f64 = model.bodies().iter().map(|b| b.inertia.trace()).sum();
+    model.total_mass() * length * length + rotational
+}
+
+fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> f64 {
+    let m = algorithm::mass_matrix(model, data, q);
+    let v = VecN::from_column_slice(qd);
+    0.5 * v.dot(&(m * &v))
+}
+
+/// A robot with a smooth trajectory for its joints.
+fn robot_and_trajectory() -> impl Strategy<Value = (DhRobot, Trajectory)> {
+    robot().prop_flat_map(|robot| {
+        let kinds: Vec<JointKind> = robot.joints.iter().map(|j| j.kind).collect();
+        (Just(robot), trajectory_of(&kinds))
+    })
+}
+
+/// A UR5e in front of a whiteboard, as in `examples/whiteboard-ur5e.toml`, with `start`
+/// either `on_wall = true` (the pen put on the drawing's first point by IK from an elbow-up,
+/// wrist-down guess) or the joint positions `joints` (rad), tracing `shapes` at 5 cm/s with
+/// the closed-loop solver's default gains and tolerance, quasi-static torques.
+fn whiteboard_scenario(start: &str, shapes: &str) -> String {
+    format!(
+        r#"name = "random-drawing"
+robot = "ur5e"
+dynamics = "quasi-static"
+
+[start]
+{start}
+
+[wall]
+point = [-0.55, -0.13, 0.45]
+normal = [1.0, 0.0, 0.0]
+up = [0.0, 0.0, 1.0]
+
+{shapes}
+[timing]
+speed = 0.05
+acceleration = 0.2
+rate = 100.0
+
+[contact]
+force = 5.0
+
+[solver]
+method = "closed-loop"
+"#
+    )
+}
+
+fn parse(text: &str) -> Result<Scenario, TestCaseError> {
+    Scenario::from_str(text, "random-drawing.toml", Path::new("."), "random")
+        .map_err(|e| TestCaseError::fail(format!("scenario refused: {e}\n{text}")))
+}
+
+/// The joint positions with the pen on the whiteboard's origin, pointing into it: solved by
+/// IK once (it takes most of a run's time in debug builds).
+fn pen_on_the_origin() -> &'static [f64] {
+    static START: OnceLock<Vec<f64>> = OnceLock::new();
+    START.get_or_init(|| {
+        let dot = "[[drawing.shapes]]\nshape = \"line\"\nfrom = [0.0, 0.0]\nto = [0.01, 0.0]\n";
+        let text = whiteboard_scenario("on_wall = true\nguess_deg = [0, -100, 100, -90, -90, 0]", dot);
+        parse(&text)
+            .expect("the whiteboard's origin is reachable")
+            .task
+            .start
+    })
 }
 
 fn model_of(robot: &DhRobot) -> Result<Model, TestCaseError> {
@@ -167,5 +271,52 @@ proptest! {
         let twist = &j * VecN::from_column_slice(&dq);
         let fd = [v.x, v.y, v.z, w[0], w[1], w[2]];
         assert_close("J dq vs finite differences of FK", twist.as_slice(), &fd, FINITE_DIFFERENCE * scale.length)?;
+    }
+
+    /// Power balance along a trajectory without wrench: `qd . (tau - g) = d/dt (qd^T M qd / 2)`.
+    #[test]
+    fn power_is_the_rate_of_kinetic_energy((robot, path) in robot_and_trajectory()) {
+        let model = model_of(&robot)?;
+        let mut data = Data::new(&model);
+        // Prismatic positions stay within 0.55 m of zero (centre 0.4, amplitude 0.15).
+        let energy = 0.5 * inertia_scale(&model, 0.55) * path.speed().powi(2);
+        let tol = FINITE_DIFFERENCE * (1.0 + 2.0 * path.max_frequency()).powi(3) * energy;
+        for step in 0..4 {
+            let t = 0.53 * step as f64;
+            let (q, qd, qdd) = (path.q(t), path.qd(t), path.qdd(t));
+            let tau = algorithm::rnea(&model, &mut data, &q, &qd, &qdd, &[0.0; 6]).clone();
+            let g = algorithm::gravity(&model, &mut data, &q).clone();
+            let power = VecN::from_column_slice(&qd).dot(&(tau - g));
+            let plus = kinetic_energy(&model, &mut data, &path.q(t + H), &path.qd(t + H));
+            let minus = kinetic_energy(&model, &mut data, &path.q(t - H), &path.qd(t - H));
+            let rate = (plus - minus) / (2.0 * H);
+            assert_close(&format!("qd . (tau - g) vs dT/dt at t = {t} s"), &[power], &[rate], tol)?;
+        }
+    }
+}
+
+proptest! {
+    // Each case simulates a few hundred samples: fewer cases than the kernel checks.
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// Small reachable drawings (1 to 5 cm, within 10 cm of a good pose) keep the closed-loop
+    /// pen within the run's tracking tolerance, every sample, and end where the path ends.
+    #[test]
+    fn reachable_drawings_stay_within_the_tracking_tolerance(shape in small_shape()) {
+        let start = format!("joints = {:?}", pen_on_the_origin());
+        let text = whiteboard_scenario(&start, &shape.to_toml());
+        let scenario = parse(&text)?;
+        let task = &scenario.task;
+        let tolerance = task.tracking_tolerance;
+        let mut worst = 0.0f64;
+        let summary = simulate(task, |sample| {
+            worst = worst.max(sample.tracking_error);
+            ControlFlow::Continue(())
+        })
+        .map_err(|e| TestCaseError::fail(format!("run failed: {e}\n{text}")))?;
+        prop_assert!(summary.samples >= 2 && summary.samples <= 2000, "{} samples", summary.samples);
+        prop_assert!(worst < tolerance, "tracking error {worst:e} m >= {tolerance:e} m\n{text}");
+        prop_assert_eq!(summary.max_tracking_error, worst);
+        prop_assert!(summary.end_error < tolerance, "end error {:e} m\n{}", summary.end_error, text);
     }
 }

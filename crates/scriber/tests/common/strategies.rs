@@ -1,11 +1,19 @@
 //! Shared proptest strategies: random valid robots (either DH convention, revolute and
 //! prismatic joints, real inertias, any gravity direction, with or without a tool) and random
-//! states for them. Include with `mod common;` and `use common::strategies::*;`.
+//! states for them; joint positions and wrenches for any [`Model`]; small drawings a UR arm
+//! reaches on a wall; and [`Draws`], single draws with a fixed seed for tests that check a
+//! few fixed states. Include with `mod common;` and `use common::strategies::*;`.
+
+// Each test file uses some of these helpers, never all.
+#![allow(dead_code)]
 
 use proptest::prelude::*;
+use proptest::strategy::ValueTree;
+use proptest::test_runner::{RngAlgorithm, TestRng, TestRunner};
 use scriber::model::dh::{Convention, DhJoint, DhRobot, DhTool};
-use scriber::JointKind;
+use scriber::{JointKind, Model};
 use std::f64::consts::PI;
+use std::ops::Range;
 
 /// Largest joint count drawn: seven, the most of any arm in the catalog or the examples.
 pub const MAX_JOINTS: usize = 7;
@@ -154,15 +162,9 @@ pub fn state(robot: &DhRobot) -> impl Strategy<Value = State> {
         positions,
         prop::collection::vec(-2.0..2.0f64, n),
         prop::collection::vec(-5.0..5.0f64, n),
-        prop::array::uniform3(-20.0..20.0f64),
-        prop::array::uniform3(-2.0..2.0f64),
+        wrench(20.0, 2.0),
     )
-        .prop_map(|(q, qd, qdd, force, moment)| State {
-            q,
-            qd,
-            qdd,
-            wrench: [force[0], force[1], force[2], moment[0], moment[1], moment[2]],
-        })
+        .prop_map(|(q, qd, qdd, wrench)| State { q, qd, qdd, wrench })
 }
 
 /// A robot with a state for it.
@@ -184,4 +186,236 @@ pub struct State {
     pub qdd: Vec<f64>,
     /// What the environment applies to the robot at the TCP, base axes.
     pub wrench: [f64; 6],
+}
+
+/// Joint positions of `model`: any angle for revolute joints, `prismatic` (m) for prismatic.
+pub fn joint_positions(model: &Model, prismatic: Range<f64>) -> impl Strategy<Value = Vec<f64>> {
+    model
+        .joints()
+        .iter()
+        .map(|j| match j.kind {
+            JointKind::Revolute => angle().boxed(),
+            JointKind::Prismatic => prismatic.clone().boxed(),
+        })
+        .collect::<Vec<_>>()
+}
+
+/// A wrench of up to `force` N a component and `moment` N m a component.
+pub fn wrench(force: f64, moment: f64) -> impl Strategy<Value = [f64; 6]> {
+    (
+        prop::array::uniform3(-force..force),
+        prop::array::uniform3(-moment..moment),
+    )
+        .prop_map(|(f, m)| [f[0], f[1], f[2], m[0], m[1], m[2]])
+}
+
+/// Draws single values from strategies with a fixed seed, for tests that check a few fixed
+/// states (the same on every run and machine) rather than search for a failing case.
+pub struct Draws(TestRunner);
+
+impl Draws {
+    /// A generator whose draws depend only on `seed`.
+    pub fn seeded(seed: u64) -> Draws {
+        let mut bytes = [0u8; 32];
+        bytes[..8].copy_from_slice(&seed.to_le_bytes());
+        let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &bytes);
+        Draws(TestRunner::new_with_rng(ProptestConfig::default(), rng))
+    }
+
+    /// One value of `strategy`.
+    pub fn draw<S: Strategy>(&mut self, strategy: S) -> S::Value {
+        strategy
+            .new_tree(&mut self.0)
+            .unwrap_or_else(|reason| panic!("strategy refused to draw: {reason}"))
+            .current()
+    }
+
+    /// A number uniform in `lo..hi`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        self.draw(lo..hi)
+    }
+
+    /// `n` numbers uniform in `-bound..bound`.
+    pub fn vector(&mut self, n: usize, bound: f64) -> Vec<f64> {
+        self.draw(prop::collection::vec(-bound..bound, n))
+    }
+
+    /// Joint positions of `model` ([`joint_positions`], prismatic strokes in `-0.2..0.4` m).
+    pub fn q(&mut self, model: &Model) -> Vec<f64> {
+        self.draw(joint_positions(model, -0.2..0.4))
+    }
+
+    /// A wrench of up to 20 N and 3 N m a component.
+    pub fn wrench(&mut self) -> [f64; 6] {
+        self.draw(wrench(20.0, 3.0))
+    }
+}
+
+/// A smooth joint trajectory `q(t) = q0 + A sin(w t + phi)`, with its exact rates and
+/// accelerations.
+#[derive(Debug, Clone)]
+pub struct Trajectory {
+    /// rad or m.
+    pub q0: Vec<f64>,
+    /// rad or m.
+    pub amplitude: Vec<f64>,
+    /// rad/s.
+    pub frequency: Vec<f64>,
+    /// rad.
+    pub phase: Vec<f64>,
+}
+
+impl Trajectory {
+    fn map(&self, f: impl Fn(f64, f64, f64, f64) -> f64) -> Vec<f64> {
+        (0..self.q0.len())
+            .map(|i| f(self.q0[i], self.amplitude[i], self.frequency[i], self.phase[i]))
+            .collect()
+    }
+    /// Positions at `t`.
+    pub fn q(&self, t: f64) -> Vec<f64> {
+        self.map(|q0, a, w, p| q0 + a * (w * t + p).sin())
+    }
+    /// Rates at `t`.
+    pub fn qd(&self, t: f64) -> Vec<f64> {
+        self.map(|_, a, w, p| a * w * (w * t + p).cos())
+    }
+    /// Accelerations at `t`.
+    pub fn qdd(&self, t: f64) -> Vec<f64> {
+        self.map(|_, a, w, p| -a * w * w * (w * t + p).sin())
+    }
+    /// Bound on `sum |qd_i|`.
+    pub fn speed(&self) -> f64 {
+        self.amplitude
+            .iter()
+            .zip(&self.frequency)
+            .map(|(a, w)| a * w)
+            .sum()
+    }
+    /// The largest `w`, rad/s.
+    pub fn max_frequency(&self) -> f64 {
+        self.frequency.iter().copied().fold(0.0, f64::max)
+    }
+}
+
+/// A [`Trajectory`] for joints of `kinds`: centred anywhere ([`joint_positions`] with
+/// prismatic strokes in `-0.2..0.4` m), amplitudes of 0.2 to 0.8 rad (0.05 to 0.15 m for
+/// prismatic joints), frequencies of 0.5 to 2 rad/s, any phase.
+pub fn trajectory_of(kinds: &[JointKind]) -> impl Strategy<Value = Trajectory> {
+    let n = kinds.len();
+    let centres: Vec<BoxedStrategy<f64>> = kinds
+        .iter()
+        .map(|kind| match kind {
+            JointKind::Revolute => angle().boxed(),
+            JointKind::Prismatic => (-0.2..0.4f64).boxed(),
+        })
+        .collect();
+    let amplitudes: Vec<BoxedStrategy<f64>> = kinds
+        .iter()
+        .map(|kind| match kind {
+            JointKind::Revolute => (0.2..0.8f64).boxed(),
+            JointKind::Prismatic => (0.05..0.15f64).boxed(),
+        })
+        .collect();
+    (
+        centres,
+        amplitudes,
+        prop::collection::vec(0.5..2.0f64, n),
+        prop::collection::vec(angle(), n),
+    )
+        .prop_map(|(q0, amplitude, frequency, phase)| Trajectory {
+            q0,
+            amplitude,
+            frequency,
+            phase,
+        })
+}
+
+/// A [`Trajectory`] of `model`'s joints.
+pub fn trajectory(model: &Model) -> impl Strategy<Value = Trajectory> {
+    let kinds: Vec<JointKind> = model.joints().iter().map(|j| j.kind).collect();
+    trajectory_of(&kinds)
+}
+
+/// A small shape on a wall, in wall coordinates (m), as a scenario's `[[drawing.shapes]]`.
+#[derive(Debug, Clone)]
+pub enum SmallShape {
+    /// A straight line.
+    Line { from: [f64; 2], to: [f64; 2] },
+    /// A full circle starting at `start_deg`.
+    Circle {
+        center: [f64; 2],
+        radius: f64,
+        start_deg: f64,
+    },
+    /// A regular polygon.
+    Polygon {
+        center: [f64; 2],
+        radius: f64,
+        sides: usize,
+        start_deg: f64,
+    },
+}
+
+impl SmallShape {
+    /// The shape's `[[drawing.shapes]]` table.
+    pub fn to_toml(&self) -> String {
+        match self {
+            SmallShape::Line { from, to } => format!(
+                "[[drawing.shapes]]\nshape = \"line\"\nfrom = [{:?}, {:?}]\nto = [{:?}, {:?}]\n",
+                from[0], from[1], to[0], to[1]
+            ),
+            SmallShape::Circle {
+                center,
+                radius,
+                start_deg,
+            } => format!(
+                "[[drawing.shapes]]\nshape = \"circle\"\ncenter = [{:?}, {:?}]\nradius = {radius:?}\nstart_deg = {start_deg:?}\n",
+                center[0], center[1]
+            ),
+            SmallShape::Polygon {
+                center,
+                radius,
+                sides,
+                start_deg,
+            } => format!(
+                "[[drawing.shapes]]\nshape = \"polygon\"\ncenter = [{:?}, {:?}]\nradius = {radius:?}\nsides = {sides}\nstart_deg = {start_deg:?}\n",
+                center[0], center[1]
+            ),
+        }
+    }
+}
+
+/// Largest distance of a [`small_shape`] from the wall point, m.
+pub const SMALL_SHAPE_REACH: f64 = 0.1;
+
+/// A line of 1 to 5 cm, or a circle or polygon (3 to 8 sides) of 1 to 5 cm radius, placed
+/// within 5 cm of the wall point in either direction: no point lies further than
+/// [`SMALL_SHAPE_REACH`] from it.
+pub fn small_shape() -> impl Strategy<Value = SmallShape> {
+    let place = prop::array::uniform2(-0.05..0.05f64);
+    let size = 0.01..0.05f64;
+    prop_oneof![
+        (place.clone(), size.clone(), angle()).prop_map(|(from, length, direction)| {
+            let to = [
+                from[0] + length * direction.cos(),
+                from[1] + length * direction.sin(),
+            ];
+            SmallShape::Line { from, to }
+        }),
+        (place.clone(), size.clone(), -180.0..180.0f64).prop_map(|(center, radius, start_deg)| {
+            SmallShape::Circle {
+                center,
+                radius,
+                start_deg,
+            }
+        }),
+        (place, size, 3usize..=8, -180.0..180.0f64).prop_map(|(center, radius, sides, start_deg)| {
+            SmallShape::Polygon {
+                center,
+                radius,
+                sides,
+                start_deg,
+            }
+        }),
+    ]
 }
