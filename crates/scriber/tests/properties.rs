@@ -14,7 +14,7 @@
 //!   [`H`]` = 1e-5`: truncation `H^2/6 |f'''| <= 2e-11 * 7^(3/2) * length` plus cancellation
 //!   `~eps length / H = 2e-11 length`; we allow [`FINITE_DIFFERENCE`]` = 1e-8` (30x). A wrong
 //!   axis, sign or lever arm is off by `~length`.
-//! - The power balance `qd . (tau - g) = dT/dt` along a [`Trajectory`], `dT/dt` by a central
+//! - The power balance `qd . (tau - g) = dT/dt` along a `Trajectory`, `dT/dt` by a central
 //!   difference in time with step [`H`]: `T` is quadratic in the trajectory, each time
 //!   derivative brings at most `2 w_max`, so the truncation is `H^2/6 (2 w)^3 T_max` and
 //!   the cancellation `~eps T_max / H`; both below `FINITE_DIFFERENCE (1 + 2 w)^3 T_max`
@@ -31,7 +31,7 @@
 
 mod common;
 
-use common::strategies::{robot, robot_and_state, small_shape, trajectory_of, State, Trajectory};
+use common::strategies::{robot_and_state, robot_and_trajectory, small_shape, State};
 use proptest::prelude::*;
 use scriber::algorithm;
 use scriber::math::{Mat3, VecN};
@@ -129,14 +129,6 @@ fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> f64 
     let m = algorithm::mass_matrix(model, data, q);
     let v = VecN::from_column_slice(qd);
     0.5 * v.dot(&(m * &v))
-}
-
-/// A robot with a smooth trajectory for its joints.
-fn robot_and_trajectory() -> impl Strategy<Value = (DhRobot, Trajectory)> {
-    robot().prop_flat_map(|robot| {
-        let kinds: Vec<JointKind> = robot.joints.iter().map(|j| j.kind).collect();
-        (Just(robot), trajectory_of(&kinds))
-    })
 }
 
 /// A UR5e in front of a whiteboard, as in `examples/whiteboard-ur5e.toml`, with `start`

@@ -336,6 +336,14 @@ pub fn trajectory(model: &Model) -> impl Strategy<Value = Trajectory> {
     trajectory_of(&kinds)
 }
 
+/// A robot with a smooth trajectory for its joints.
+pub fn robot_and_trajectory() -> impl Strategy<Value = (DhRobot, Trajectory)> {
+    robot().prop_flat_map(|robot| {
+        let kinds: Vec<JointKind> = robot.joints.iter().map(|j| j.kind).collect();
+        (Just(robot), trajectory_of(&kinds))
+    })
+}
+
 /// A small shape on a wall, in wall coordinates (m), as a scenario's `[[drawing.shapes]]`.
 #[derive(Debug, Clone)]
 pub enum SmallShape {
