@@ -48,6 +48,14 @@ fuzz_target!(|data: &[u8]| {
             sample.time
         );
         assert!(sample.q.len() == n && sample.tau.len() == n);
+        let finite = |values: &[f64]| values.iter().all(|x| x.is_finite());
+        assert!(
+            finite(sample.q) && finite(sample.qd) && finite(sample.qdd) && finite(sample.tau),
+            "sample {} at t = {} s: a joint quantity is not finite",
+            sample.index,
+            sample.time
+        );
+        assert!(sample.tracking_error.is_finite() && finite(&sample.wrench));
         last_time = sample.time;
         worst_tracking = worst_tracking.max(sample.tracking_error);
         streamed += 1;
