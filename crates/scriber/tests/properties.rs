@@ -312,3 +312,34 @@ proptest! {
         prop_assert!(summary.end_error < tolerance, "end error {:e} m\n{}", summary.end_error, text);
     }
 }
+
+/// The simulation's fuzzing finds (`fuzz/regressions/simulate/`, scenario files), read and
+/// simulated as the fuzz target does: each is refused with an error or runs to a summary
+/// with finite statistics, without a panic.
+#[test]
+#[ignore = "open: the inputs in fuzz/regressions/simulate/ still panic (sample-count overflow in task/timing.rs)"]
+fn simulation_fuzz_finds_are_refused_or_run() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let mut files = 0;
+    for entry in std::fs::read_dir(root.join("fuzz/regressions/simulate")).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        files += 1;
+        let Ok(scenario) = Scenario::from_str(&text, "found.toml", &root.join("examples"), "found") else {
+            continue;
+        };
+        // As the fuzz target: only small runs are simulated.
+        if scenario.task.schedule.sample_count() > 2000 {
+            continue;
+        }
+        if let Ok(summary) = simulate(&scenario.task, |_| ControlFlow::Continue(())) {
+            let peaks = summary.torque.peak();
+            assert!(
+                peaks.iter().all(|x| x.is_finite()) && summary.max_tracking_error.is_finite(),
+                "{}: statistics not finite",
+                path.display()
+            );
+        }
+    }
+    assert!(files >= 1);
+}
