@@ -314,15 +314,17 @@ proptest! {
 }
 
 /// The simulation's fuzzing finds (`fuzz/regressions/simulate/`, scenario files), read and
-/// simulated as the fuzz target does: each is refused with an error or runs to a summary
-/// with finite statistics, without a panic.
+/// simulated as the fuzz target does (`fuzz/fuzz_targets/simulate.rs`, same checks): each is
+/// refused with an error, or runs to a summary with finite statistics, every sample it hands
+/// over finite and in time order; never a panic.
 #[test]
-#[ignore = "open: the inputs in fuzz/regressions/simulate/ still panic (sample-count overflow in task/timing.rs)"]
+#[ignore = "open: the inputs in fuzz/regressions/simulate/ still fail (sample-count overflow, absurd values accepted, time order)"]
 fn simulation_fuzz_finds_are_refused_or_run() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let mut files = 0;
     for entry in std::fs::read_dir(root.join("fuzz/regressions/simulate")).unwrap() {
         let path = entry.unwrap().path();
+        let what = path.display().to_string();
         let text = std::fs::read_to_string(&path).unwrap();
         files += 1;
         let Ok(scenario) = Scenario::from_str(&text, "found.toml", &root.join("examples"), "found") else {
@@ -332,13 +334,28 @@ fn simulation_fuzz_finds_are_refused_or_run() {
         if scenario.task.schedule.sample_count() > 2000 {
             continue;
         }
-        if let Ok(summary) = simulate(&scenario.task, |_| ControlFlow::Continue(())) {
-            let peaks = summary.torque.peak();
+        let finite = |values: &[f64]| values.iter().all(|x| x.is_finite());
+        let mut last_time = f64::NEG_INFINITY;
+        let result = simulate(&scenario.task, |sample| {
             assert!(
-                peaks.iter().all(|x| x.is_finite()) && summary.max_tracking_error.is_finite(),
-                "{}: statistics not finite",
-                path.display()
+                sample.time >= last_time,
+                "{what}: time went back at sample {}",
+                sample.index
             );
+            last_time = sample.time;
+            assert!(
+                finite(sample.q) && finite(sample.qd) && finite(sample.qdd) && finite(sample.tau),
+                "{what}: sample {} not finite",
+                sample.index
+            );
+            ControlFlow::Continue(())
+        });
+        if let Ok(summary) = result {
+            for stats in [&summary.torque, &summary.velocity, &summary.position] {
+                let all = [stats.max.clone(), stats.min.clone(), stats.mean(), stats.rms()].concat();
+                assert!(finite(&all), "{what}: statistics not finite");
+            }
+            assert!(summary.max_tracking_error.is_finite(), "{what}");
         }
     }
     assert!(files >= 1);
