@@ -8,12 +8,13 @@
 //! of the quantities compared, from the robot's own dimensions:
 //!
 //! - Identities between exact algorithms (`rnea = M qdd + nle - J^T F`, `g = rnea(q, 0, 0)`,
-//!   `M = M^T`) hold to the round-off of a few dozen operations a joint, `~1e-14 scale`;
+//!   `static_torque = g - J^T F = rnea(q, 0, 0, F)`, `M = M^T`) hold to the round-off of a few dozen operations a joint, `~1e-14 scale`;
 //!   we allow [`ROUND_OFF`]` = 1e-12` (100x).
 //! - Forward kinematics along a unit joint direction `dq`, central difference with step
 //!   [`H`]` = 1e-5`: truncation `H^2/6 |f'''| <= 2e-11 * 7^(3/2) * length` plus cancellation
 //!   `~eps length / H = 2e-11 length`; we allow [`FINITE_DIFFERENCE`]` = 1e-8` (30x). A wrong
-//!   axis, sign or lever arm is off by `~length`.
+//!   axis, sign or lever arm is off by `~length`. The same step and factor for `g = dP/dq`,
+//!   relative to the potential's scale `mass |gravity| length`.
 //! - The power balance `qd . (tau - g) = dT/dt` along a `Trajectory`, `dT/dt` by a central
 //!   difference in time with step [`H`]: `T` is quadratic in the trajectory, each time
 //!   derivative brings at most `2 w_max`, so the truncation is `H^2/6 (2 w)^3 T_max` and
@@ -123,6 +124,18 @@ fn inertia_scale(model: &Model, stroke: f64) -> f64 {
     let length = 1.0 + chain + prismatic * stroke + model.joint_from_tcp().translation.norm() + com;
     let rotational: f64 = model.bodies().iter().map(|b| b.inertia.trace()).sum();
     model.total_mass() * length * length + rotational
+}
+
+/// Potential energy `P(q) = -sum_k m_k gravity . c_k`, `c_k` from forward kinematics.
+fn potential(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
+    algorithm::forward_kinematics(model, data, q);
+    let gravity = model.gravity();
+    model
+        .bodies()
+        .iter()
+        .zip(&data.base_from_joint)
+        .map(|(body, frame)| -body.mass * gravity.dot(&frame.transform_point(&body.com)))
+        .sum()
 }
 
 fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> f64 {
@@ -263,6 +276,48 @@ proptest! {
         let twist = &j * VecN::from_column_slice(&dq);
         let fd = [v.x, v.y, v.z, w[0], w[1], w[2]];
         assert_close("J dq vs finite differences of FK", twist.as_slice(), &fd, FINITE_DIFFERENCE * scale.length)?;
+    }
+
+    /// `static_torque(q, F) = g(q) - J(q)^T F = rnea(q, 0, 0, F)`: the torque that holds the
+    /// arm still against gravity and the wrench.
+    #[test]
+    fn static_torque_is_gravity_minus_jt_f((robot, state) in robot_and_state()) {
+        let model = model_of(&robot)?;
+        let scale = scales(&robot, &model);
+        let mut data = Data::new(&model);
+        let State { q, wrench, .. } = &state;
+        let zeros = vec![0.0; model.dof()];
+        let g = algorithm::gravity(&model, &mut data, q).clone();
+        let j = algorithm::jacobian(&model, &mut data, q).clone();
+        let want = &g - j.transpose() * VecN::from_column_slice(wrench);
+        let held = algorithm::static_torque(&model, &mut data, q, wrench).clone();
+        let at_rest = algorithm::rnea(&model, &mut data, q, &zeros, &zeros, wrench).clone();
+        let size = scale.gravity + 6.0 * j.amax() * max_abs(wrench);
+        assert_close("static_torque vs g - J^T F", held.as_slice(), want.as_slice(), ROUND_OFF * size)?;
+        assert_close("static_torque vs rnea at rest", held.as_slice(), at_rest.as_slice(), ROUND_OFF * size)?;
+    }
+
+    /// `g(q) = dP/dq` with `P(q) = -sum_k m_k gravity . c_k(q)`, by central differences along
+    /// each joint: truncation and cancellation as for the Jacobian, relative to `P`'s scale
+    /// `mass |gravity| length` (the bound on `g` used throughout).
+    #[test]
+    fn gravity_is_the_gradient_of_potential_energy((robot, state) in robot_and_state()) {
+        let model = model_of(&robot)?;
+        let scale = scales(&robot, &model);
+        let mut data = Data::new(&model);
+        let q = &state.q;
+        let g = algorithm::gravity(&model, &mut data, q).clone();
+        let gradient: Vec<f64> = (0..model.dof())
+            .map(|i| {
+                let mut at = q.clone();
+                at[i] = q[i] + H;
+                let plus = potential(&model, &mut data, &at);
+                at[i] = q[i] - H;
+                let minus = potential(&model, &mut data, &at);
+                (plus - minus) / (2.0 * H)
+            })
+            .collect();
+        assert_close("g vs dP/dq", g.as_slice(), &gradient, FINITE_DIFFERENCE * scale.gravity)?;
     }
 
     /// Power balance along a trajectory without wrench: `qd . (tau - g) = d/dt (qd^T M qd / 2)`.
