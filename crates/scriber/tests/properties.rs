@@ -346,7 +346,7 @@ proptest! {
     // Each case simulates a few hundred samples: fewer cases than the kernel checks.
     #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
 
-    /// Small reachable drawings (1 to 5 cm, within 10 cm of a good pose) keep the closed-loop
+    /// Small reachable drawings (1 to 5 cm, within 12 cm of a good pose) keep the closed-loop
     /// pen within the run's tracking tolerance, every sample, and end where the path ends.
     #[test]
     fn reachable_drawings_stay_within_the_tracking_tolerance(shape in small_shape()) {

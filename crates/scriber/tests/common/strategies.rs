@@ -393,12 +393,9 @@ impl SmallShape {
     }
 }
 
-/// Largest distance of a [`small_shape`] from the wall point, m.
-pub const SMALL_SHAPE_REACH: f64 = 0.1;
-
-/// A line of 1 to 5 cm, or a circle or polygon (3 to 8 sides) of 1 to 5 cm radius, placed
-/// within 5 cm of the wall point in either direction: no point lies further than
-/// [`SMALL_SHAPE_REACH`] from it.
+/// A line of 1 to 5 cm, or a circle or polygon (3 to 8 sides) of 1 to 5 cm radius, starting
+/// (line) or centred (circle, polygon) within 5 cm of the wall point along each wall axis:
+/// no point lies more than 12.1 cm (`5 sqrt(2) + 5` cm) from it.
 pub fn small_shape() -> impl Strategy<Value = SmallShape> {
     let place = prop::array::uniform2(-0.05..0.05f64);
     let size = 0.01..0.05f64;
