@@ -53,6 +53,7 @@
 pub mod algorithm;
 mod error;
 pub mod io;
+pub mod limits;
 pub mod math;
 pub mod model;
 pub mod spatial;

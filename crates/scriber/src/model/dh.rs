@@ -55,14 +55,18 @@ pub struct DhJoint {
     #[serde(default)]
     pub mass: f64,
     /// Centre of mass in link frame `i`, m.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::limits::exact::exact")]
     pub com: [f64; 3],
     /// Inertia about the centre of mass in link-frame axes, `[ixx, iyy, izz, ixy, ixz, iyz]`,
     /// kg m^2.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::limits::exact::exact")]
     pub inertia: [f64; 6],
     /// Position limits `[lower, upper]`, rad or m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::limits::exact::exact_option"
+    )]
     pub limits: Option<[f64; 2]>,
     /// Velocity limit, rad/s or m/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -77,19 +81,19 @@ pub struct DhJoint {
 #[serde(deny_unknown_fields)]
 pub struct DhTool {
     /// TCP position in the last link frame, m.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::limits::exact::exact")]
     pub xyz: [f64; 3],
     /// TCP orientation, roll-pitch-yaw (`Rz(yaw) Ry(pitch) Rx(roll)`), rad.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::limits::exact::exact")]
     pub rpy: [f64; 3],
     /// Tool mass, kg.
     #[serde(default)]
     pub mass: f64,
     /// Tool centre of mass in the tool (TCP) frame, m.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::limits::exact::exact")]
     pub com: [f64; 3],
     /// Tool inertia about its centre of mass, tool-frame axes, `[ixx, iyy, izz, ixy, ixz, iyz]`.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::limits::exact::exact")]
     pub inertia: [f64; 6],
 }
 
@@ -103,7 +107,7 @@ pub struct DhRobot {
     #[serde(default)]
     pub convention: Convention,
     /// Gravitational acceleration in the base frame, m/s^2.
-    #[serde(default = "default_gravity")]
+    #[serde(default = "default_gravity", deserialize_with = "crate::limits::exact::exact")]
     pub gravity: [f64; 3],
     /// One row a joint, base to tip.
     pub joints: Vec<DhJoint>,

@@ -14,6 +14,7 @@ pub mod catalog;
 pub mod compare;
 mod data;
 pub mod dh;
+mod ranges;
 pub mod robot_file;
 pub mod urdf;
 
@@ -309,6 +310,7 @@ impl Model {
                 problem: "the TCP placement must be finite".into(),
             });
         }
+        ranges::check(&joints, &bodies, &joint_from_tcp, &gravity)?;
         let link_frames = (0..joints.len())
             .map(|i| {
                 let link = &joints[i].joint_from_link;
@@ -461,6 +463,7 @@ impl Model {
             inertia: Inertial::inertia_from_components(tool.inertia),
         };
         in_tool.check().map_err(|(field, problem)| bad(field, problem))?;
+        ranges::check_tool(&in_tool).map_err(|(field, problem)| bad(field, problem))?;
         let joint_from_tcp = self
             .joint_from_tcp
             .compose(&Transform::from_xyz_rpy(tool.xyz, tool.rpy));

@@ -44,7 +44,7 @@ struct RobotFile {
     name: String,
     #[serde(default)]
     convention: Convention,
-    #[serde(default = "default_gravity")]
+    #[serde(default = "default_gravity", deserialize_with = "crate::limits::exact::exact")]
     gravity: [f64; 3],
     joints: Vec<DhJoint>,
     #[serde(default)]

@@ -12,6 +12,10 @@ use super::order::{self, Order, PenStart};
 use super::svg::{svg_strokes, SvgOptions};
 use super::text::{text_strokes, TextOptions};
 use crate::error::{Error, Result};
+use crate::limits::{
+    self, show, MAX_COORDINATE_M, MAX_DRAWING_SIZE_M, MAX_POLYGON_SIDES, MAX_SCALE, MAX_SEGMENTS, MAX_SHAPES,
+    MAX_STROKES, MAX_TEXT_CHARS, MIN_DRAWING_SIZE_M, MIN_SCALE,
+};
 use serde::Deserialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::PathBuf;
@@ -218,6 +222,33 @@ impl Segment {
     }
 }
 
+/// Points of shapes have exactly two numbers; the error names the key, which the tagged
+/// shape table would otherwise lose.
+mod key {
+    use super::Point2;
+    use crate::limits::exact::{exact, exact_list};
+    use serde::de::{Deserializer, Error};
+
+    fn named<T, E: Error>(key: &str, result: Result<T, E>) -> Result<T, E> {
+        result.map_err(|e| E::custom(format!("`{key}`: {e}")))
+    }
+    pub fn center<'de, D: Deserializer<'de>>(d: D) -> Result<Point2, D::Error> {
+        named("center", exact(d))
+    }
+    pub fn corner<'de, D: Deserializer<'de>>(d: D) -> Result<Point2, D::Error> {
+        named("corner", exact(d))
+    }
+    pub fn from<'de, D: Deserializer<'de>>(d: D) -> Result<Point2, D::Error> {
+        named("from", exact(d))
+    }
+    pub fn to<'de, D: Deserializer<'de>>(d: D) -> Result<Point2, D::Error> {
+        named("to", exact(d))
+    }
+    pub fn points<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Point2>, D::Error> {
+        named("points", exact_list(d))
+    }
+}
+
 fn zero2() -> Point2 {
     [0.0, 0.0]
 }
@@ -240,13 +271,16 @@ pub enum Shape {
     /// A straight line.
     Line {
         /// Start, m.
+        #[serde(deserialize_with = "key::from")]
         from: Point2,
         /// End, m.
+        #[serde(deserialize_with = "key::to")]
         to: Point2,
     },
     /// Straight lines through `points`, back to the first when `closed`.
     Polyline {
         /// Vertices, m.
+        #[serde(deserialize_with = "key::points")]
         points: Vec<Point2>,
         /// Whether to return to the first point (default false).
         #[serde(default)]
@@ -255,7 +289,7 @@ pub enum Shape {
     /// A circular arc from `start_deg` sweeping `sweep_deg` (positive counter-clockwise).
     Arc {
         /// Centre, m (default the origin).
-        #[serde(default = "zero2")]
+        #[serde(default = "zero2", deserialize_with = "key::center")]
         center: Point2,
         /// Radius, m.
         radius: f64,
@@ -268,7 +302,7 @@ pub enum Shape {
     /// A full circle starting at `start_deg`.
     Circle {
         /// Centre, m (default the origin).
-        #[serde(default = "zero2")]
+        #[serde(default = "zero2", deserialize_with = "key::center")]
         center: Point2,
         /// Radius, m.
         radius: f64,
@@ -282,7 +316,7 @@ pub enum Shape {
     /// An axis-aligned rectangle from its lower-left `corner`, counter-clockwise.
     Rectangle {
         /// Lower-left corner, m (default the origin).
-        #[serde(default = "zero2")]
+        #[serde(default = "zero2", deserialize_with = "key::corner")]
         corner: Point2,
         /// Width along `right`, m.
         width: f64,
@@ -293,7 +327,7 @@ pub enum Shape {
     /// counter-clockwise.
     Polygon {
         /// Centre, m (default the origin).
-        #[serde(default = "zero2")]
+        #[serde(default = "zero2", deserialize_with = "key::center")]
         center: Point2,
         /// Circumradius, m.
         radius: f64,
@@ -308,7 +342,7 @@ pub enum Shape {
     /// down, right, up, quarter arc back to the top (five segments).
     Arch {
         /// Centre of the semicircle, m (default the origin).
-        #[serde(default = "zero2")]
+        #[serde(default = "zero2", deserialize_with = "key::center")]
         center: Point2,
         /// Radius, m.
         radius: f64,
@@ -325,7 +359,7 @@ pub enum Shape {
         /// Height of the drawing, m (give this or `width`).
         height: Option<f64>,
         /// Where the centre of the bounding box goes, m (default the origin).
-        #[serde(default = "zero2")]
+        #[serde(default = "zero2", deserialize_with = "key::center")]
         center: Point2,
         /// Chord tolerance for flattening curves, m (default 0.1 mm).
         #[serde(default = "chord_tolerance")]
@@ -338,7 +372,7 @@ pub enum Shape {
         /// Cap height, m.
         height: f64,
         /// Where the centre of the text's bounding box goes, m (default the origin).
-        #[serde(default = "zero2")]
+        #[serde(default = "zero2", deserialize_with = "key::center")]
         center: Point2,
         /// Chord tolerance for flattening curved glyphs, m (default 0.1 mm).
         #[serde(default = "chord_tolerance")]
@@ -428,6 +462,16 @@ impl Shape {
             } => {
                 positive(format!("{field}.height"), *height, "the height")?;
                 positive(format!("{field}.tolerance"), *tolerance, "the tolerance")?;
+                let length = text.chars().count();
+                if length > MAX_TEXT_CHARS {
+                    return Err(Error::InvalidScenario {
+                        field: format!("{field}.text"),
+                        problem: format!(
+                            "has {length} characters, more than the limit of {MAX_TEXT_CHARS}: \"{}\"",
+                            limits::echo(text)
+                        ),
+                    });
+                }
                 let options = TextOptions {
                     height: *height,
                     center: *center,
@@ -456,10 +500,13 @@ impl Shape {
         let segments = match self {
             Shape::Line { from, to } => vec![line(*from, *to)],
             Shape::Polyline { points, closed } => {
-                if points.len() < 2 {
+                if points.len() < 2 || points.len() > MAX_SEGMENTS {
                     return Err(Error::InvalidScenario {
                         field: f("points"),
-                        problem: format!("a polyline needs at least 2 points, got {}", points.len()),
+                        problem: format!(
+                            "a polyline needs from 2 to the limit of {MAX_SEGMENTS} points, got {}",
+                            points.len()
+                        ),
                     });
                 }
                 let mut segments: Vec<Segment> = points.windows(2).map(|w| line(w[0], w[1])).collect();
@@ -520,10 +567,13 @@ impl Shape {
                 start_deg,
             } => {
                 positive(f("radius"), *radius, "the radius")?;
-                if *sides < 3 {
+                if *sides < 3 || *sides > MAX_POLYGON_SIDES {
                     return Err(Error::InvalidScenario {
                         field: f("sides"),
-                        problem: format!("a polygon needs at least 3 sides, got {sides}"),
+                        problem: format!(
+                            "a polygon needs from 3 to the limit of {MAX_POLYGON_SIDES} sides (draw a circle \
+                             for more), got {sides}"
+                        ),
                     });
                 }
                 let vertex = |k: usize| {
@@ -582,6 +632,70 @@ impl Shape {
         }
         Ok(segments)
     }
+}
+
+/// The bounding box `[min_x, min_y, max_x, max_y]` of a segment's wall-plane trace (an
+/// arc's includes the axis extremes its sweep passes).
+fn segment_box(segment: &Segment) -> [f64; 4] {
+    let mut points = vec![segment.start(), segment.end()];
+    if let Segment::Arc {
+        center,
+        radius,
+        start_angle,
+        sweep,
+    } = *segment
+    {
+        let (low, high) = if sweep >= 0.0 {
+            (start_angle, start_angle + sweep)
+        } else {
+            (start_angle + sweep, start_angle)
+        };
+        // The extremes at multiples of 90 degrees within the sweep (at most 8 of them).
+        let first = (low / FRAC_PI_2).ceil();
+        let mut k = first;
+        while k * FRAC_PI_2 <= high && k - first < 8.0 {
+            let angle = k * FRAC_PI_2;
+            points.push([center[0] + radius * angle.cos(), center[1] + radius * angle.sin()]);
+            k += 1.0;
+        }
+    }
+    points.iter().fold(
+        [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY],
+        |[x0, y0, x1, y1], p| [x0.min(p[0]), y0.min(p[1]), x1.max(p[0]), y1.max(p[1])],
+    )
+}
+
+/// The placed drawing's size (largest side of its bounding box) must be within
+/// [`MIN_DRAWING_SIZE_M`] and [`MAX_DRAWING_SIZE_M`], and every point within
+/// [`MAX_COORDINATE_M`] of the wall's origin.
+fn check_placed_size(strokes: &[Vec<Segment>], scale: f64) -> Result<()> {
+    let [x0, y0, x1, y1] = strokes.iter().flatten().map(segment_box).fold(
+        [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY],
+        |[a0, b0, a1, b1], [c0, d0, c1, d1]| [a0.min(c0), b0.min(d0), a1.max(c1), b1.max(d1)],
+    );
+    let size = (x1 - x0).max(y1 - y0);
+    let far = [x0, y0, x1, y1].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let problem = if !(MIN_DRAWING_SIZE_M..=MAX_DRAWING_SIZE_M).contains(&size) {
+        format!(
+            "the placed drawing is {} m across (with drawing.scale = {}), outside the bounds of {} m to {} m",
+            show(size),
+            show(scale),
+            show(MIN_DRAWING_SIZE_M),
+            show(MAX_DRAWING_SIZE_M)
+        )
+    } else if !(..=MAX_COORDINATE_M).contains(&far) {
+        format!(
+            "the placed drawing reaches {} m from the wall's origin, beyond the limit of {} m",
+            show(far),
+            show(MAX_COORDINATE_M)
+        )
+    } else {
+        return Ok(());
+    };
+    Err(Error::InvalidScenario {
+        field: "drawing".into(),
+        problem,
+    })
 }
 
 /// A drawing: its strokes and the pen-up moves between them, in tracing order, placed
@@ -664,17 +778,36 @@ impl Path {
     /// [`Error::InvalidScenario`] naming `drawing[i]` for a bad shape, or `drawing` for a
     /// drawing with no shape or no length.
     pub fn strokes_from_shapes(shapes: &[Shape], origin: Point2, scale: f64) -> Result<Vec<Vec<Segment>>> {
-        positive("drawing.scale".into(), scale, "the scale")?;
-        if shapes.is_empty() {
-            return Err(Error::InvalidScenario {
-                field: "drawing".into(),
-                problem: "expected at least one shape".into(),
-            });
+        let invalid = |field: &str, problem: String| Error::InvalidScenario {
+            field: field.into(),
+            problem,
+        };
+        limits::check_range(scale, MIN_SCALE, MAX_SCALE, "").map_err(|p| invalid("drawing.scale", p))?;
+        for x in origin {
+            limits::check_range(x, -MAX_COORDINATE_M, MAX_COORDINATE_M, " m")
+                .map_err(|p| invalid("drawing.origin", format!("each coordinate {p}")))?;
+        }
+        if shapes.is_empty() || shapes.len() > MAX_SHAPES {
+            return Err(invalid(
+                "drawing.shapes",
+                format!(
+                    "expected from 1 to the limit of {MAX_SHAPES} shapes, got {}",
+                    shapes.len()
+                ),
+            ));
         }
         let mut strokes: Vec<Vec<Segment>> = Vec::new();
+        let mut segment_count = 0usize;
         for (i, shape) in shapes.iter().enumerate() {
             let field = format!("drawing[{i}]");
             for stroke in shape.strokes(&field)? {
+                segment_count += stroke.len();
+                if segment_count > MAX_SEGMENTS {
+                    return Err(invalid(
+                        "drawing",
+                        format!("has more than the limit of {MAX_SEGMENTS} segments (by {field})"),
+                    ));
+                }
                 let placed: Vec<Segment> = stroke
                     .iter()
                     .map(|segment| segment.placed(origin, scale))
@@ -698,6 +831,7 @@ impl Path {
                 problem: "the drawing has no length".into(),
             });
         }
+        check_placed_size(&strokes, scale)?;
         Ok(strokes)
     }
 
@@ -721,6 +855,21 @@ impl Path {
     /// no stroke.
     pub fn from_strokes(strokes: Vec<Vec<Segment>>, moves: &PenUpMoves) -> Result<Path> {
         positive("drawing.clearance".into(), moves.clearance, "the clearance")?;
+        // Three pen-up segments join two strokes (and may lead to the first).
+        let segment_count = strokes
+            .iter()
+            .map(|s| s.len().saturating_add(3))
+            .fold(0usize, usize::saturating_add);
+        if strokes.len() > MAX_STROKES || segment_count > MAX_SEGMENTS {
+            return Err(Error::InvalidScenario {
+                field: "drawing".into(),
+                problem: format!(
+                    "has {} strokes and {segment_count} segments with its pen-up moves, more than the limit of \
+                     {MAX_STROKES} strokes or {MAX_SEGMENTS} segments",
+                    strokes.len()
+                ),
+            });
+        }
         if strokes.iter().all(Vec::is_empty) {
             return Err(Error::InvalidScenario {
                 field: "drawing".into(),

@@ -88,6 +88,7 @@ use super::Wall;
 use crate::algorithm;
 use crate::catalog;
 use crate::error::{Error, Result};
+use crate::limits;
 use crate::math::Vec3;
 use crate::model::{Data, JointKind, Model};
 use serde::Deserialize;
@@ -130,8 +131,11 @@ struct StartFile {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct WallFile {
+    #[serde(default, deserialize_with = "limits::exact::exact_option")]
     point: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "limits::exact::exact_option")]
     normal: Option<[f64; 3]>,
+    #[serde(default, deserialize_with = "limits::exact::exact_option")]
     up: Option<[f64; 3]>,
     link_radii: Option<Vec<f64>>,
 }
@@ -139,6 +143,7 @@ struct WallFile {
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DrawingFile {
+    #[serde(default, deserialize_with = "limits::exact::exact_option")]
     origin: Option<Point2>,
     scale: Option<f64>,
     clearance: Option<f64>,
@@ -152,7 +157,9 @@ struct DrawingFile {
 struct TimingFile {
     segment_duration: Option<f64>,
     durations: Option<Vec<f64>>,
+    #[serde(default, deserialize_with = "limits::samples::option")]
     samples_per_segment: Option<usize>,
+    #[serde(default, deserialize_with = "limits::samples::list")]
     samples: Option<Vec<usize>>,
     speed: Option<f64>,
     acceleration: Option<f64>,
@@ -203,26 +210,18 @@ fn invalid(field: &str, problem: impl Into<String>) -> Error {
     }
 }
 
-fn finite_positive(field: &str, value: f64) -> Result<f64> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(invalid(
-            field,
-            format!("must be a finite number > 0, got {value}"),
-        ))
+/// `value` if finite and within `[low, high]`, else an error naming `field` and the range.
+fn in_range(field: &str, value: f64, low: f64, high: f64, unit: &str) -> Result<f64> {
+    if low == f64::MIN_POSITIVE {
+        // "> 0" reads better than the smallest positive number.
+        return positive_at_most(field, value, high, unit);
     }
+    limits::check_range(value, low, high, unit).map_err(|problem| invalid(field, problem))
 }
 
-fn finite_non_negative(field: &str, value: f64) -> Result<f64> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(invalid(
-            field,
-            format!("must be a finite number >= 0, got {value}"),
-        ))
-    }
+/// `value` if finite, > 0 and at most `high`, else an error naming `field` and the bound.
+fn positive_at_most(field: &str, value: f64, high: f64, unit: &str) -> Result<f64> {
+    limits::check_positive(value, high, unit).map_err(|problem| invalid(field, problem))
 }
 
 fn degrees_to_joints(model: &Model, field: &str, values: &[f64]) -> Result<Vec<f64>> {
@@ -340,6 +339,9 @@ fn robot(file: &ScenarioFile, base: &FsPath) -> Result<Model> {
         model = model.with_tool(tool)?;
     }
     if let Some(radii) = &file.wall.link_radii {
+        for &radius in radii {
+            in_range("wall.link_radii", radius, 0.0, limits::MAX_LINK_RADIUS_M, " m")?;
+        }
         model = model.with_link_radii(radii, "wall.link_radii")?;
     }
     Ok(model)
@@ -385,7 +387,10 @@ fn dynamics(name: Option<&str>) -> Result<Dynamics> {
         "full" => Ok(Dynamics::Full),
         other => Err(invalid(
             "dynamics",
-            format!("expected \"quasi-static\" or \"full\", got \"{other}\""),
+            format!(
+                "expected \"quasi-static\" or \"full\", got \"{}\"",
+                limits::echo(other)
+            ),
         )),
     }
 }
@@ -428,13 +433,18 @@ fn drawing_path(drawing: &DrawingFile, strokes: Vec<Vec<Segment>>, start: PenSta
         other => {
             return Err(invalid(
                 "drawing.order",
-                format!("expected \"shortest\" or \"file\", got \"{other}\""),
+                format!(
+                    "expected \"shortest\" or \"file\", got \"{}\"",
+                    limits::echo(other)
+                ),
             ))
         }
     };
-    let clearance = finite_positive(
+    let clearance = positive_at_most(
         "drawing.clearance",
         drawing.clearance.unwrap_or(DEFAULT_CLEARANCE),
+        limits::MAX_CLEARANCE_M,
+        " m",
     )?;
     Path::from_strokes(
         strokes,
@@ -465,10 +475,32 @@ fn timing(t: &TimingFile, path: &Path) -> Result<Schedule> {
         return Err(invalid("timing", "give samples_per_segment or samples, not both"));
     }
     if let Some(duration) = t.segment_duration {
-        finite_positive("timing.segment_duration", duration)?;
+        in_range(
+            "timing.segment_duration",
+            duration,
+            f64::MIN_POSITIVE,
+            limits::MAX_DURATION_S,
+            " s (one day)",
+        )?;
     }
-    if t.samples_per_segment == Some(0) {
-        return Err(invalid("timing.samples_per_segment", "must be at least 1"));
+    if let Some(samples) = t.samples_per_segment {
+        if samples == 0 || samples as u64 > limits::MAX_TOTAL_SAMPLES {
+            return Err(invalid(
+                "timing.samples_per_segment",
+                format!(
+                    "must be from 1 to the limit of {} samples of a run, got {samples}",
+                    limits::MAX_TOTAL_SAMPLES
+                ),
+            ));
+        }
+    }
+    for (field, value) in [
+        ("timing.acceleration", t.acceleration),
+        ("timing.travel_acceleration", t.travel_acceleration),
+    ] {
+        if let Some(value) = value {
+            positive_at_most(field, value, limits::MAX_ACCELERATION_M_S2, " m/s^2")?;
+        }
     }
     if by_speed && t.travel_rate.is_some() {
         return Err(invalid(
@@ -572,9 +604,14 @@ fn start_on_wall(
     let guess = match (&start.guess, &start.guess_deg) {
         (Some(g), None) => {
             model.check_dimension("start.guess", g)?;
+            joint_values("start.guess", g, 1.0)?;
             g.clone()
         }
-        (None, Some(g)) => degrees_to_joints(model, "start.guess_deg", g)?,
+        (None, Some(g)) => {
+            let q = degrees_to_joints(model, "start.guess_deg", g)?;
+            joint_values("start.guess_deg", g, 1.0f64.to_degrees())?;
+            q
+        }
         (None, None) => model.home(),
         _ => return Err(invalid("start", "give guess or guess_deg, not both")),
     };
@@ -609,10 +646,60 @@ fn start_joints(model: &Model, start: &StartFile) -> Result<Vec<f64>> {
             report_start().to_vec()
         }
     };
-    if q.iter().any(|v| !v.is_finite()) {
-        return Err(invalid("start.joints", "must be finite numbers"));
+    match (&start.joints, &start.joints_deg) {
+        (Some(given), None) => joint_values("start.joints", given, 1.0)?,
+        (None, Some(given)) => joint_values("start.joints_deg", given, 1.0f64.to_degrees())?,
+        _ => {}
     }
+    let field = if start.joints_deg.is_some() {
+        "start.joints_deg"
+    } else {
+        "start.joints"
+    };
+    inside_joint_limits(model, field, &q)?;
     Ok(q)
+}
+
+/// Joint values as given (`per_unit` values a rad or m: 1, or 57.3 for `_deg` keys) must be
+/// finite and at most [`limits::MAX_JOINT_VALUE`] in magnitude.
+fn joint_values(field: &str, given: &[f64], per_unit: f64) -> Result<()> {
+    let high = limits::MAX_JOINT_VALUE * per_unit;
+    for (k, &v) in given.iter().enumerate() {
+        limits::check_range(v, -high, high, "")
+            .map_err(|problem| invalid(field, format!("joint {}: {problem}", k + 1)))?;
+    }
+    Ok(())
+}
+
+/// A start pose outside the joint limits is an error: the run would start by breaking them.
+fn inside_joint_limits(model: &Model, field: &str, q: &[f64]) -> Result<()> {
+    for (k, (joint, &v)) in model.joints().iter().zip(q).enumerate() {
+        let Some([lower, upper]) = joint.limits else {
+            continue;
+        };
+        if v >= lower && v <= upper {
+            continue;
+        }
+        let problem = if joint.kind == JointKind::Revolute {
+            format!(
+                "joint {} is at {:.3} deg, outside its limits [{:.3}, {:.3}] deg",
+                k + 1,
+                v.to_degrees(),
+                lower.to_degrees(),
+                upper.to_degrees()
+            )
+        } else {
+            format!(
+                "joint {} is at {:.6} m, outside its limits [{:.6}, {:.6}] m",
+                k + 1,
+                v,
+                lower,
+                upper
+            )
+        };
+        return Err(invalid(field, problem));
+    }
+    Ok(())
 }
 
 /// With given start joints and wall: the tip must be on the wall; if it is not on the first
@@ -654,8 +741,20 @@ fn pen_start_on_wall(
 
 fn contact(file: &ContactFile) -> Result<Contact> {
     Ok(Contact {
-        force: finite_non_negative("contact.force", file.force.unwrap_or(5.0))?,
-        friction: finite_non_negative("contact.friction", file.friction.unwrap_or(0.0))?,
+        force: in_range(
+            "contact.force",
+            file.force.unwrap_or(5.0),
+            0.0,
+            limits::MAX_FORCE_N,
+            " N",
+        )?,
+        friction: in_range(
+            "contact.friction",
+            file.friction.unwrap_or(0.0),
+            0.0,
+            limits::MAX_FRICTION,
+            "",
+        )?,
     })
 }
 
@@ -663,21 +762,42 @@ fn contact(file: &ContactFile) -> Result<Contact> {
 /// smallest step of `schedule`) and the tracking tolerance.
 fn solver(s: &SolverFile, schedule: &Schedule) -> Result<(DampedSolve, Integrator, f64)> {
     let defaults = DampedSolve::default();
+    let cutoff = s.cutoff.unwrap_or(defaults.cutoff);
+    if !(cutoff > 0.0 && cutoff < 1.0) {
+        return Err(invalid(
+            "solver.cutoff",
+            format!(
+                "must be a relative rank cutoff above 0 and below 1, got {}",
+                limits::show(cutoff)
+            ),
+        ));
+    }
     let solve = DampedSolve {
-        cutoff: finite_positive("solver.cutoff", s.cutoff.unwrap_or(defaults.cutoff))?,
-        singular_threshold: finite_non_negative(
+        cutoff,
+        singular_threshold: in_range(
             "solver.singular_threshold",
             s.singular_threshold.unwrap_or(defaults.singular_threshold),
+            0.0,
+            limits::MAX_SINGULAR_VALUE,
+            "",
         )?,
-        damping: finite_non_negative("solver.damping", s.damping.unwrap_or(defaults.damping))?,
+        damping: in_range(
+            "solver.damping",
+            s.damping.unwrap_or(defaults.damping),
+            0.0,
+            limits::MAX_SINGULAR_VALUE,
+            "",
+        )?,
     };
     let integrator = match s.method.as_deref().unwrap_or("closed-loop") {
         "euler" => Integrator::Euler,
         "rk4" => Integrator::Rk4,
         "closed-loop" => {
-            let position_gain = finite_non_negative("solver.position_gain", s.position_gain.unwrap_or(5.0))?;
-            let orientation_gain =
-                finite_non_negative("solver.orientation_gain", s.orientation_gain.unwrap_or(5.0))?;
+            let gain = |field: &str, value: Option<f64>| {
+                in_range(field, value.unwrap_or(5.0), 0.0, limits::MAX_GAIN_PER_S, " 1/s")
+            };
+            let position_gain = gain("solver.position_gain", s.position_gain)?;
+            let orientation_gain = gain("solver.orientation_gain", s.orientation_gain)?;
             let smallest_dt = schedule
                 .segments
                 .iter()
@@ -702,7 +822,10 @@ fn solver(s: &SolverFile, schedule: &Schedule) -> Result<(DampedSolve, Integrato
         other => {
             return Err(invalid(
                 "solver.method",
-                format!("expected \"euler\", \"closed-loop\" or \"rk4\", got \"{other}\""),
+                format!(
+                    "expected \"euler\", \"closed-loop\" or \"rk4\", got \"{}\"",
+                    limits::echo(other)
+                ),
             ))
         }
     };
@@ -714,8 +837,13 @@ fn solver(s: &SolverFile, schedule: &Schedule) -> Result<(DampedSolve, Integrato
             "position_gain and orientation_gain apply to method = \"closed-loop\" only",
         ));
     }
-    let tracking_tolerance =
-        finite_positive("solver.tracking_tolerance", s.tracking_tolerance.unwrap_or(1e-3))?;
+    let tracking_tolerance = in_range(
+        "solver.tracking_tolerance",
+        s.tracking_tolerance.unwrap_or(1e-3),
+        limits::MIN_TRACKING_TOLERANCE_M,
+        limits::MAX_TRACKING_TOLERANCE_M,
+        " m",
+    )?;
     Ok((solve, integrator, tracking_tolerance))
 }
 
@@ -723,18 +851,26 @@ fn solver(s: &SolverFile, schedule: &Schedule) -> Result<(DampedSolve, Integrato
 /// against the smallest step of `schedule` for arms of more than six joints.
 fn null_space(s: &SolverFile, model: &Model, schedule: &Schedule) -> Result<Option<NullSpace>> {
     let defaults = NullSpace::default();
+    let weight = |field: &str, value: Option<f64>, default: f64| {
+        in_range(field, value.unwrap_or(default), 0.0, limits::MAX_WEIGHT, "")
+    };
     let settings = NullSpace {
-        gain: finite_non_negative(
+        gain: in_range(
             "solver.null_space_gain",
             s.null_space_gain.unwrap_or(defaults.gain),
+            0.0,
+            limits::MAX_GAIN_PER_S,
+            " 1/s",
         )?,
-        limit_weight: finite_non_negative(
+        limit_weight: weight(
             "solver.null_space_limit_weight",
-            s.null_space_limit_weight.unwrap_or(defaults.limit_weight),
+            s.null_space_limit_weight,
+            defaults.limit_weight,
         )?,
-        posture_weight: finite_non_negative(
+        posture_weight: weight(
             "solver.null_space_posture_weight",
-            s.null_space_posture_weight.unwrap_or(defaults.posture_weight),
+            s.null_space_posture_weight,
+            defaults.posture_weight,
         )?,
     };
     if s.null_space == Some(false)

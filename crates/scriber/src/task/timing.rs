@@ -15,6 +15,7 @@
 
 use super::drawing::{Path, Point2};
 use crate::error::{Error, Result};
+use crate::limits::{self, show, MAX_DURATION_S, MAX_RATE_HZ, MAX_SPEED_M_S, MAX_TOTAL_SAMPLES};
 
 /// How the path is timed (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -161,27 +162,71 @@ impl Timing {
     ///
     /// # Errors
     /// As [`Timing::schedule`], and `timing.travel_speed`, `timing.travel_acceleration` or
-    /// `timing.travel_rate` when not a finite number > 0.
+    /// `timing.travel_rate` when not a finite number > 0. Speeds, rates, durations and the
+    /// number of samples are bounded ([`crate::limits`]): a run of more than
+    /// [`MAX_TOTAL_SAMPLES`] samples or [`MAX_DURATION_S`] is refused before anything is
+    /// sized from it.
     pub fn schedule_with_travel(&self, path: &Path, travel: &TravelTiming) -> Result<Schedule> {
         let drawn = path.segments.iter().filter(|s| s.pen_down()).count();
         let mut segments = Vec::with_capacity(path.segments.len());
         let mut start_time = 0.0;
-        let mut push = |duration: f64, steps: usize, length: f64, law: Law| {
+        // Counted in f64 before any cast: a step count computed from absurd numbers is
+        // refused here, never wrapped or allocated.
+        let mut total_samples = 1.0;
+        let mut push = |(field, samples_field): (&str, &str),
+                        duration: f64,
+                        steps: f64,
+                        length: f64,
+                        law: Law|
+         -> Result<()> {
+            if !(..=MAX_DURATION_S).contains(&duration) {
+                return Err(bad(
+                    field,
+                    format!(
+                        "segment {} would take {} s, more than the limit of {} s (one day) a segment",
+                        segments.len() + 1,
+                        show(duration),
+                        show(MAX_DURATION_S)
+                    ),
+                ));
+            }
+            total_samples += steps;
+            if !(..=MAX_TOTAL_SAMPLES as f64).contains(&total_samples) {
+                return Err(bad(
+                    samples_field,
+                    format!(
+                        "the run would take more than the limit of {MAX_TOTAL_SAMPLES} samples (at least {} by \
+                         segment {} of {}): sample less densely or draw less",
+                        show(total_samples.ceil()),
+                        segments.len() + 1,
+                        path.segments.len()
+                    ),
+                ));
+            }
             segments.push(SegmentTiming {
                 start_time,
                 duration,
-                steps,
+                steps: steps as usize,
                 length,
                 law,
             });
             start_time += duration;
+            if !(..=MAX_DURATION_S).contains(&start_time) {
+                return Err(bad(
+                    field,
+                    format!(
+                        "the run would take more than the limit of {} s (one day): at least {} s by segment {}",
+                        show(MAX_DURATION_S),
+                        show(start_time),
+                        segments.len()
+                    ),
+                ));
+            }
+            Ok(())
         };
-        let checked = |field: &str, value: Option<f64>, default: f64| -> Result<f64> {
+        let checked = |field: &str, value: Option<f64>, default: f64, high: f64, unit: &str| -> Result<f64> {
             match value {
-                Some(v) if !(v.is_finite() && v > 0.0) => {
-                    Err(bad(field, format!("must be a finite number > 0, got {v}")))
-                }
-                Some(v) => Ok(v),
+                Some(v) => limits::check_positive(v, high, unit).map_err(|problem| bad(field, problem)),
                 None => Ok(default),
             }
         };
@@ -190,20 +235,43 @@ impl Timing {
                 let durations = per_segment("durations", durations, drawn)?;
                 let samples = per_segment("samples", samples, drawn)?;
                 for (k, (&duration, &steps)) in durations.iter().zip(&samples).enumerate() {
-                    if !(duration.is_finite() && duration > 0.0) {
+                    if !(duration.is_finite() && duration > 0.0 && duration <= MAX_DURATION_S) {
                         return Err(bad(
                             "durations",
-                            format!("segment {}: must be > 0 s, got {duration}", k + 1),
+                            format!(
+                                "segment {}: must be > 0 s and at most {} s (one day), got {}",
+                                k + 1,
+                                show(MAX_DURATION_S),
+                                show(duration)
+                            ),
                         ));
                     }
-                    if steps == 0 {
-                        return Err(bad("samples", format!("segment {}: must be at least 1", k + 1)));
+                    if steps == 0 || steps as u64 > MAX_TOTAL_SAMPLES {
+                        return Err(bad(
+                            "samples",
+                            format!(
+                                "segment {}: must be from 1 to the limit of {MAX_TOTAL_SAMPLES} samples of a run, got {steps}",
+                                k + 1
+                            ),
+                        ));
                     }
                 }
                 let drawing_time: f64 = durations.iter().sum();
-                let steps_total = samples.iter().sum::<usize>() as f64;
-                let travel_speed = checked("travel_speed", travel.speed, path.drawn_length() / drawing_time)?;
-                let travel_rate = checked("travel_rate", travel.rate, steps_total / drawing_time)?;
+                let steps_total: f64 = samples.iter().map(|&n| n as f64).sum();
+                let travel_speed = checked(
+                    "travel_speed",
+                    travel.speed,
+                    path.drawn_length() / drawing_time,
+                    MAX_SPEED_M_S,
+                    " m/s",
+                )?;
+                let travel_rate = checked(
+                    "travel_rate",
+                    travel.rate,
+                    steps_total / drawing_time,
+                    MAX_RATE_HZ,
+                    " Hz",
+                )?;
                 let mut k = 0;
                 for segment in &path.segments {
                     let length = segment.length();
@@ -211,17 +279,24 @@ impl Timing {
                         let (duration, steps) = (durations[k], samples[k]);
                         k += 1;
                         push(
+                            ("durations", "samples"),
                             duration,
-                            steps,
+                            steps as f64,
                             length,
                             Law::Constant {
                                 speed: length / duration,
                             },
-                        );
+                        )?;
                     } else {
                         let duration = length / travel_speed;
-                        let steps = ((duration * travel_rate).ceil() as usize).max(1);
-                        push(duration, steps, length, Law::Constant { speed: travel_speed });
+                        let steps = (duration * travel_rate).ceil().max(1.0);
+                        push(
+                            ("travel_speed", "travel_rate"),
+                            duration,
+                            steps,
+                            length,
+                            Law::Constant { speed: travel_speed },
+                        )?;
                     }
                 }
             }
@@ -230,13 +305,23 @@ impl Timing {
                 acceleration,
                 rate,
             } => {
-                for (field, value) in [("speed", speed), ("acceleration", acceleration), ("rate", rate)] {
-                    if !(value.is_finite() && *value > 0.0) {
-                        return Err(bad(field, format!("must be a finite number > 0, got {value}")));
-                    }
+                // The acceleration's bound is the scenario's: a library caller may ask for an
+                // (almost) instant ramp.
+                for (field, value, high, unit) in [
+                    ("speed", speed, MAX_SPEED_M_S, " m/s"),
+                    ("acceleration", acceleration, f64::MAX, " m/s^2"),
+                    ("rate", rate, MAX_RATE_HZ, " Hz"),
+                ] {
+                    limits::check_positive(*value, high, unit).map_err(|problem| bad(field, problem))?;
                 }
-                let travel_speed = checked("travel_speed", travel.speed, *speed)?;
-                let travel_acceleration = checked("travel_acceleration", travel.acceleration, *acceleration)?;
+                let travel_speed = checked("travel_speed", travel.speed, *speed, MAX_SPEED_M_S, " m/s")?;
+                let travel_acceleration = checked(
+                    "travel_acceleration",
+                    travel.acceleration,
+                    *acceleration,
+                    f64::MAX,
+                    " m/s^2",
+                )?;
                 for segment in &path.segments {
                     let length = segment.length();
                     let (speed, acceleration) = if segment.pen_down() {
@@ -255,8 +340,16 @@ impl Timing {
                         (peak, peak / acceleration, 0.0)
                     };
                     let duration = 2.0 * ramp + cruise;
-                    let steps = ((duration * rate).ceil() as usize).max(1);
+                    let steps = (duration * rate).ceil().max(1.0);
                     push(
+                        (
+                            if segment.pen_down() {
+                                "speed"
+                            } else {
+                                "travel_speed"
+                            },
+                            "rate",
+                        ),
                         duration,
                         steps,
                         length,
@@ -266,7 +359,7 @@ impl Timing {
                             ramp,
                             cruise,
                         },
-                    );
+                    )?;
                 }
             }
         }
@@ -398,5 +491,127 @@ mod tests {
         };
         let err = timing.schedule(&line(0.1)).unwrap_err().to_string();
         assert!(err.contains("timing.durations"), "{err}");
+    }
+
+    fn problem(timing: Timing, path: &Path) -> String {
+        timing.schedule(path).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn absurd_speeds_and_rates_are_refused_before_any_allocation() {
+        let speed = |speed: f64, rate: f64| Timing::Speed {
+            speed,
+            acceleration: 1e12,
+            rate,
+        };
+        // 0.1 m at 1e-300 m/s would take 1e299 s: refused by the duration bound.
+        let err = problem(speed(1e-300, 100.0), &line(0.1));
+        assert!(err.contains("timing.speed") && err.contains("86400 s"), "{err}");
+        assert!(!err.contains("000000000000000"), "no 300-digit numbers: {err}");
+        let err = problem(speed(0.01, 1e300), &line(0.1));
+        assert!(err.contains("timing.rate") && err.contains("100000 Hz"), "{err}");
+        let err = problem(speed(11.0, 100.0), &line(0.1));
+        assert!(
+            err.contains("timing.speed") && err.contains("at most 10 m/s"),
+            "{err}"
+        );
+        // Just inside: 10 m/s, 100 kHz.
+        assert!(speed(10.0, MAX_RATE_HZ).schedule(&line(0.1)).is_ok());
+    }
+
+    #[test]
+    fn the_total_number_of_samples_is_bounded() {
+        // 100 kHz for 100.5 s: 1.005e7 samples, just over the limit; 99.9 s is just under.
+        let timing = |length: f64| {
+            Timing::Speed {
+                speed: 1.0,
+                acceleration: 1e12,
+                rate: MAX_RATE_HZ,
+            }
+            .schedule(&line(length))
+        };
+        let err = timing(100.5).unwrap_err().to_string();
+        assert!(
+            err.contains("timing.rate") && err.contains("limit of 10000000 samples"),
+            "{err}"
+        );
+        let inside = timing(99.9).unwrap();
+        assert_eq!(
+            inside.sample_count() as f64,
+            1.0 + (inside.duration() * MAX_RATE_HZ).ceil()
+        );
+        assert!(inside.sample_count() < 10_000_000);
+        // Per segment: the steps of a segment, and their sum, are bounded without overflow.
+        let per_segment = |samples: Vec<usize>| Timing::PerSegment {
+            durations: vec![10.0],
+            samples,
+        };
+        let err = problem(per_segment(vec![usize::MAX]), &line(0.1));
+        assert!(
+            err.contains("timing.samples") && err.contains("10000000"),
+            "{err}"
+        );
+        assert!(per_segment(vec![10_000_000 - 1]).schedule(&line(0.1)).is_ok());
+        let two = crate::task::drawing::Path::from_shapes(
+            &[
+                crate::task::drawing::Shape::Line {
+                    from: [0.0, 0.0],
+                    to: [0.1, 0.0],
+                },
+                crate::task::drawing::Shape::Line {
+                    from: [0.1, 0.0],
+                    to: [0.1, 0.1],
+                },
+            ],
+            [0.0, 0.0],
+            1.0,
+        )
+        .unwrap();
+        let err = problem(per_segment(vec![6_000_000]), &two);
+        assert!(
+            err.contains("timing.samples") && err.contains("limit of 10000000"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn durations_are_bounded() {
+        let timing = |duration: f64| Timing::PerSegment {
+            durations: vec![duration],
+            samples: vec![10],
+        };
+        let err = problem(timing(1e308), &line(0.1));
+        assert!(
+            err.contains("timing.durations") && err.contains("86400 s"),
+            "{err}"
+        );
+        assert!(err.contains("1e308"), "{err}");
+        assert!(timing(MAX_DURATION_S).schedule(&line(0.1)).is_ok());
+        // A pen-up move at a crawl is refused by the same bound.
+        let travel = TravelTiming {
+            speed: Some(1e-9),
+            ..TravelTiming::default()
+        };
+        let path = Path {
+            segments: vec![
+                Segment::Line {
+                    start: [0.0, 0.0],
+                    end: [0.1, 0.0],
+                },
+                Segment::PenUp {
+                    start: [0.1, 0.0, 0.01],
+                    end: [0.2, 0.0, 0.01],
+                },
+            ],
+            file_order_travel: 0.0,
+        };
+        let err = timing(10.0)
+            .schedule_with_travel(&path, &travel)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("timing.travel_speed") && err.contains("one day"),
+            "{err}"
+        );
     }
 }

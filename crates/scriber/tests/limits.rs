@@ -1,0 +1,228 @@
+//! Every bound of `scriber::limits` on scenario input: a value just inside is accepted, one
+//! just outside is refused with a message naming the key and the limit; every example
+//! scenario still loads.
+
+use scriber::task::scenario::Scenario;
+use std::path::{Path, PathBuf};
+
+fn parse(text: &str) -> Result<Scenario, String> {
+    Scenario::from_str(text, "bounds.toml", Path::new("."), "bounds").map_err(|e| e.to_string())
+}
+
+/// The error of `text`, which must fail and mention every one of `words`.
+#[track_caller]
+fn refused(text: &str, words: &[&str]) -> String {
+    let err = match parse(text) {
+        Ok(_) => panic!("accepted: {text}"),
+        Err(err) => err,
+    };
+    for word in words {
+        assert!(
+            err.contains(word),
+            "`{word}` missing from the error of {text:?}: {err}"
+        );
+    }
+    // Never a 300-digit number or a single huge line.
+    assert!(!err.contains("0000000000000000"), "{err}");
+    assert!(err.len() < 2000, "{} characters: {}", err.len(), &err[..200]);
+    err
+}
+
+#[track_caller]
+fn accepted(text: &str) -> Scenario {
+    parse(text).unwrap_or_else(|e| panic!("refused {text:?}: {e}"))
+}
+
+#[test]
+fn every_example_scenario_loads() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut count = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            Scenario::load(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            count += 1;
+        }
+    }
+    assert!(count >= 7, "{count} examples");
+}
+
+#[test]
+fn sample_counts_and_durations_are_bounded() {
+    // The report's arch: 5 drawn segments.
+    accepted("[timing]\nsamples_per_segment = 1999999\nsegment_duration = 20\n");
+    refused(
+        "[timing]\nsamples_per_segment = 2000001\nsegment_duration = 20\n",
+        &["timing.samples", "limit of 10000000 samples"],
+    );
+    refused(
+        "[timing]\nsamples_per_segment = 1e12\n",
+        &["a whole number of samples", "10000000"],
+    );
+    refused(
+        "[timing]\nsamples_per_segment = 9223372036854775807\n",
+        &["samples_per_segment", "10000000"],
+    );
+    // Beyond TOML's 64-bit integers the TOML reader itself refuses, pointing at the key.
+    refused(
+        "[timing]\nsamples_per_segment = 123456789012345678901234567890\n",
+        &["samples_per_segment", "too large"],
+    );
+    refused("[timing]\nsamples = [10, 0]\n", &["a whole number of samples"]);
+    let line = "[[drawing.shapes]]\nshape = \"line\"\nfrom = [0, 0]\nto = [0.1, 0]\n";
+    let euler = "[solver]\nmethod = \"euler\"\n";
+    accepted(&format!("{euler}[timing]\nsegment_duration = 86400\n{line}"));
+    // The whole run is bounded too: the arch's 5 segments of 17280 s make one day.
+    accepted(&format!("{euler}[timing]\nsegment_duration = 17280\n"));
+    refused(
+        "[timing]\nsegment_duration = 17281\n",
+        &["timing.durations", "86400 s (one day)"],
+    );
+    refused(
+        "[timing]\nsegment_duration = 86400.1\n",
+        &["timing.segment_duration", "86400 s"],
+    );
+    refused(
+        "[timing]\nsegment_duration = 1e308\n",
+        &["timing.segment_duration", "1e308"],
+    );
+    refused(
+        "[timing]\nspeed = 1e-300\nrate = 100\n",
+        &["timing.speed", "86400 s"],
+    );
+    refused(
+        "[timing]\nspeed = 0.01\nrate = 1e300\n",
+        &["timing.rate", "100000 Hz"],
+    );
+    refused(
+        "[timing]\nspeed = 0.01\nacceleration = 1000.5\n",
+        &["timing.acceleration", "1000 m/s^2"],
+    );
+    accepted("[timing]\nspeed = 0.01\nacceleration = 1000\n");
+    // 100 kHz over about 42 s of drawing: 4.2e6 samples pass, at 1 mm/s (420 s) they do not.
+    accepted("[timing]\nspeed = 0.01\nacceleration = 1\nrate = 100000\n");
+    refused(
+        "[timing]\nspeed = 0.001\nacceleration = 1\nrate = 100000\n",
+        &["timing.rate", "limit of 10000000 samples"],
+    );
+}
+
+#[test]
+fn shape_counts_are_bounded() {
+    let polygon = |sides: usize| {
+        format!("[timing]\nspeed = 0.01\nrate = 10\n[[drawing.shapes]]\nshape = \"polygon\"\nradius = 0.05\nsides = {sides}\n")
+    };
+    accepted(&polygon(100_000));
+    refused(&polygon(100_001), &["drawing[0].sides", "100000"]);
+    refused(&polygon(1_000_000_000), &["drawing[0].sides", "100000"]);
+    let text = |n: usize| {
+        format!(
+            "[[drawing.shapes]]\nshape = \"text\"\nheight = 0.01\ntext = \"{}\"\n",
+            "i".repeat(n)
+        )
+    };
+    let err = refused(&text(10_001), &["drawing[0].text", "10000", "10001 characters"]);
+    assert!(err.len() < 400, "the text is cut: {err}");
+}
+
+#[test]
+fn physical_values_are_range_checked() {
+    for (section, key, inside, outside, limit) in [
+        ("contact", "force", "10000", "10000.5", "10000 N"),
+        ("contact", "force", "0", "-1e-9", "from 0 to 10000 N"),
+        ("contact", "friction", "2", "2.01", "from 0 to 2"),
+        ("solver", "cutoff", "0.999", "1", "above 0 and below 1"),
+        ("solver", "cutoff", "1e-300", "0", "above 0 and below 1"),
+        ("solver", "singular_threshold", "10", "10.5", "from 0 to 10"),
+        ("solver", "damping", "10", "1e308", "from 0 to 10"),
+        ("solver", "tracking_tolerance", "1", "1.5", "1e-9 to 1 m"),
+        ("solver", "tracking_tolerance", "1e-9", "1e-10", "1e-9 to 1 m"),
+        (
+            "solver",
+            "null_space_gain",
+            "10000",
+            "10001",
+            "from 0 to 10000 1/s",
+        ),
+        (
+            "solver",
+            "null_space_limit_weight",
+            "1000000",
+            "1e7",
+            "from 0 to 1000000",
+        ),
+        ("drawing", "clearance", "1", "1.001", "at most 1 m"),
+        ("drawing", "scale", "1e-3", "1e-310", "from 1e-9 to 1000000000"),
+    ] {
+        let text = |value: &str| format!("[{section}]\n{key} = {value}\n");
+        accepted(&text(inside));
+        refused(&text(outside), &[&format!("{section}.{key}"), limit]);
+    }
+    // Gains are checked for range before the step condition (gain x step < 1).
+    refused(
+        "[solver]\nposition_gain = 1e308\n",
+        &["solver.position_gain", "from 0 to 10000 1/s", "1e308"],
+    );
+}
+
+#[test]
+fn drawing_size_and_placement_are_bounded() {
+    let line = |to: &str| format!("[[drawing.shapes]]\nshape = \"line\"\nfrom = [0, 0]\nto = [{to}, 0]\n");
+    // A 5e-324 m line, and a 1e-7 m one, are below the smallest drawing of 1 um.
+    refused(
+        &line("5e-324"),
+        &["drawing", "outside the bounds of 1e-6 m to 100 m"],
+    );
+    refused(&line("1e-7"), &["drawing", "1e-7 m across"]);
+    // A circle's size is its diameter, not the distance between its (equal) ends.
+    let circle = |radius: &str| format!("[[drawing.shapes]]\nshape = \"circle\"\nradius = {radius}\n");
+    refused(&circle("4.9e-7"), &["drawing", "9.8e-7 m across"]);
+    refused(&circle("50.001"), &["drawing", "100.002 m across"]);
+    refused(&circle("1e300"), &["drawing", "2e300 m across"]);
+    refused("[drawing]\norigin = [1000.5, 0]\n", &["drawing.origin", "1000 m"]);
+    refused("[drawing]\norigin = [nan, 0]\n", &["drawing.origin", "NaN"]);
+}
+
+#[test]
+fn start_joints_are_bounded_and_inside_the_joint_limits() {
+    refused(
+        "[start]\njoints = [1e308, 0, 0, 0, 0, 0]\n",
+        &["start.joints", "joint 1", "1000"],
+    );
+    // ur5e: every joint within +-360 deg.
+    let ur5e = |q: &str| format!("robot = \"ur5e\"\n[start]\njoints_deg = [{q}]\n");
+    refused(
+        &ur5e("0, -90, 90, -90, -90, 361"),
+        &[
+            "start.joints_deg",
+            "joint 6 is at 361.000 deg",
+            "[-360.000, 360.000] deg",
+        ],
+    );
+    refused(
+        "robot = \"ur5e\"\n[start]\non_wall = true\nguess = [nan, 0, 0, 0, 0, 0]\n[wall]\npoint = [-0.5, -0.1, 0.4]\n",
+        &["start.guess", "joint 1", "NaN"],
+    );
+}
+
+#[test]
+fn fixed_length_arrays_are_not_truncated() {
+    for (text, key) in [
+        ("[wall]\nnormal = [1.0, 0.0, 0.0, 5.0]\n", "normal"),
+        ("[wall]\nup = [0.0, 1.0]\n", "up"),
+        ("[wall]\npoint = [0, 0, 0, 0]\n", "point"),
+        ("[drawing]\norigin = [0.0, 0.0, 3.0]\n", "origin"),
+        (
+            "[[drawing.shapes]]\nshape = \"circle\"\nradius = 0.05\ncenter = [0, 0, 1]\n",
+            "center",
+        ),
+        (
+            "[[drawing.shapes]]\nshape = \"polyline\"\npoints = [[0, 0], [0.1, 0, 0]]\n",
+            "points",
+        ),
+        ("[tool]\nxyz = [0, 0, 0.1, 0]\n", "xyz"),
+        ("[tool]\ninertia = [1e-5, 1e-5, 1e-6]\n", "inertia"),
+    ] {
+        refused(text, &[key, "exactly"]);
+    }
+}
