@@ -226,3 +226,43 @@ fn fixed_length_arrays_are_not_truncated() {
         refused(text, &[key, "exactly"]);
     }
 }
+
+#[test]
+fn a_huge_radius_is_blamed_on_the_drawing_size_or_reach() {
+    let circle = |radius: &str, wall: &str| {
+        format!("{wall}[[drawing.shapes]]\nshape = \"circle\"\nradius = {radius}\n")
+    };
+    let with_point = "[wall]\npoint = [-0.2173, -0.3878, 1.03611]\n";
+    for wall in ["", with_point] {
+        refused(&circle("1e6", wall), &["drawing", "2000000 m across", "100 m"]);
+        refused(&circle("10", wall), &["drawing", "out of reach"]);
+    }
+}
+
+#[test]
+fn a_wall_facing_away_or_through_the_base_is_refused() {
+    // The report's pen tip is at x = -0.2173 m: a wall there with normal +x faces the base.
+    let wall = |point: &str, normal: &str| {
+        format!(
+            "[start]\njoints_deg = [0, 0, 90, -90, 0, 0]\n[wall]\npoint = [{point}]\nnormal = [{normal}]\n"
+        )
+    };
+    accepted(&wall("-0.2173, -0.3878, 1.03611", "1, 0, 0"));
+    refused(
+        &wall("-0.2173, -0.3878, 1.03611", "-1, 0, 0"),
+        &["wall.normal", "faces away", "217.3 mm behind"],
+    );
+    // The wall through the pen tip, its normal flipped.
+    refused("[wall]\nnormal = [-1, 0, 0]\n", &["wall.normal", "faces away"]);
+    // A wall through the base (within the first link's 0.04 m), and just outside it.
+    let on_wall = |x: &str| {
+        format!(
+            "[start]\non_wall = true\n[wall]\npoint = [{x}, -0.3, 0.5]\n[[drawing.shapes]]\nshape = \"circle\"\nradius = 0.02\n"
+        )
+    };
+    refused(
+        &on_wall("-0.039"),
+        &["wall.point", "through the robot's base", "39.0 mm"],
+    );
+    refused(&on_wall("0.1"), &["wall.normal", "faces away"]);
+}

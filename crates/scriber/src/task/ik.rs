@@ -436,6 +436,13 @@ pub struct IkTarget {
 /// were held at a limit there.
 pub fn solve_position_and_axis(model: &Model, target: &IkTarget, guess: &[f64]) -> Result<Vec<f64>> {
     model.check_dimension("start.guess", guess)?;
+    // A non-finite guess would make every residual infinite and read as "out of reach".
+    if let Some(k) = guess.iter().position(|v| !v.is_finite()) {
+        return Err(Error::InvalidScenario {
+            field: "start.guess".into(),
+            problem: format!("joint {}: must be a finite number, got {}", k + 1, guess[k]),
+        });
+    }
     let axis = target.tool_axis.normalize();
     let mut starts: Vec<(String, Vec<f64>)> = vec![("the guess".into(), guess.to_vec())];
     for (name, q) in [

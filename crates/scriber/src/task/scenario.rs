@@ -552,6 +552,17 @@ fn start_and_wall(
     notes: &mut Vec<String>,
 ) -> Result<(Vec<f64>, Wall, PenStart)> {
     let first_point = strokes[0][0].start();
+    if let Some(point) = wall.point {
+        for x in point {
+            in_range(
+                "wall.point",
+                x,
+                -limits::MAX_COORDINATE_M,
+                limits::MAX_COORDINATE_M,
+                " m",
+            )?;
+        }
+    }
     let normal = Vec3::from(wall.normal.unwrap_or([1.0, 0.0, 0.0]));
     let up = Vec3::from(wall.up.unwrap_or([0.0, 0.0, 1.0]));
     let on_wall = start.on_wall.unwrap_or(false);
@@ -569,6 +580,7 @@ fn start_and_wall(
             .point
             .ok_or_else(|| invalid("wall.point", "is needed with start.on_wall = true"))?;
         let wall = Wall::new(Vec3::from(point), normal, up)?;
+        wall_faces_base(model, &wall, true)?;
         // Before the inverse kinematics, whose failure would say less.
         super::reach::check_reach_of_strokes(model, &wall, strokes)?;
         let q = start_on_wall(model, start, &wall, first_point, notes)?;
@@ -582,15 +594,54 @@ fn start_and_wall(
             None => {
                 let probe = Wall::new(tip, normal, up)?;
                 let wall = Wall::new(tip - probe.direction_to_base(first_point), normal, up)?;
+                wall_faces_base(model, &wall, false)?;
                 Ok((q, wall, PenStart::FirstStroke))
             }
             Some(point) => {
                 let wall = Wall::new(Vec3::from(point), normal, up)?;
+                wall_faces_base(model, &wall, true)?;
                 let pen_start = pen_start_on_wall(&wall, &tip, first_point, notes)?;
                 Ok((q, wall, pen_start))
             }
         }
     }
+}
+
+/// The robot's base must stand in front of the wall: on the side its normal points to (the
+/// pen's side), farther from the plane than the first link's radius. `point_given`: the
+/// wall's point is the file's `wall.point` (else it went through the start pen tip).
+fn wall_faces_base(model: &Model, wall: &Wall, point_given: bool) -> Result<()> {
+    let base = wall.distance(&Vec3::zeros());
+    let radius = super::clearance::link_radius(model, 0);
+    let through = if point_given {
+        "wall.point"
+    } else {
+        "wall.point (here the wall through the start pen tip)"
+    };
+    let n = wall.normal;
+    if base < 0.0 {
+        return Err(invalid(
+            "wall.normal",
+            format!(
+                "the wall faces away from the robot: its normal ({:.4}, {:.4}, {:.4}) points away from the                  base, which is {:.1} mm behind the wall; the normal points out of the wall towards the pen and                  the robot: flip its sign",
+                n.x,
+                n.y,
+                n.z,
+                -base * 1e3
+            ),
+        ));
+    }
+    if base <= radius {
+        return Err(invalid(
+            through,
+            format!(
+                "the wall passes through the robot's base: the base origin is {:.1} mm from the wall, within                  the first link's radius of {:.1} mm: move the wall away from the base",
+                base * 1e3,
+                radius * 1e3
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Start joints solved by IK: the pen tip at the first point, along `-normal`.
