@@ -143,4 +143,45 @@ mod tests {
         assert_eq!(envelope.part(0)[0], [-2.0, 11.0, -5.0, 14.0, -8.0, 17.0, -9.0]);
         assert_eq!(envelope.part(1)[0], [0.0; 7]);
     }
+
+    #[test]
+    fn memory_is_bounded_by_the_buckets_on_degenerate_values() {
+        // A million samples of subnormal, huge, infinite and NaN torques at subnormal times:
+        // the envelope keeps at most two points a bucket and returns.
+        let zero = [0.0];
+        let values = [5e-324, -1e308, f64::INFINITY, f64::NAN, 0.0, -5e-324];
+        let samples = 1_000_000;
+        let mut envelope = TorqueEnvelope::new(samples, 1000, 1);
+        for i in 0..samples {
+            let tau = [values[i % values.len()]];
+            let sample = Sample {
+                index: i,
+                time: i as f64 * 5e-324,
+                segment: 1,
+                stroke: 1,
+                pen_down: true,
+                q: &zero,
+                qd: &zero,
+                qdd: &zero,
+                tcp: Default::default(),
+                ideal: Default::default(),
+                tracking_error: 0.0,
+                orientation_error: 0.0,
+                wrench: [0.0; 6],
+                tau: &tau,
+                tau_gravity: &zero,
+                tau_contact: &zero,
+                tau_inertial: &zero,
+                manipulability: 0.0,
+                sigma_min: 0.0,
+                rank: 1,
+            };
+            envelope.add(&sample);
+        }
+        envelope.flush();
+        assert!(envelope.time().len() <= 2 * 1000, "{}", envelope.time().len());
+        assert_eq!(envelope.part(0)[0].len(), envelope.time().len());
+        // Zero samples or zero buckets announced: still a bucket of at least one sample.
+        assert!(!TorqueEnvelope::new(0, 0, 1).flush());
+    }
 }

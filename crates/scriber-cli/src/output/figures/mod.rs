@@ -403,6 +403,9 @@ fn thin_run(run: &[(f64, f64)], scale: (f64, f64), min_px: f64) -> Vec<(f64, f64
     out
 }
 
+/// Most dashes cut from one polyline (a 2000-pixel figure shows a few hundred).
+const MAX_DASHES: usize = 100_000;
+
 /// Cuts a polyline into dashes `dash` pixels long with gaps of `gap` pixels,
 /// measured along the line. `scale` is pixels per data unit on x and y.
 fn dashes(run: &[(f64, f64)], scale: (f64, f64), dash: f64, gap: f64) -> Vec<Vec<(f64, f64)>> {
@@ -410,14 +413,29 @@ fn dashes(run: &[(f64, f64)], scale: (f64, f64), dash: f64, gap: f64) -> Vec<Vec
     let Some(&first) = run.first() else {
         return out;
     };
+    // On a degenerate scale (infinite, zero, NaN) the run is drawn solid; beyond MAX_DASHES
+    // cuts the rest is too, so the work stays bounded whatever the pixel lengths.
+    let usable = |x: f64| x.is_finite() && x > 0.0;
+    if !(usable(scale.0) && usable(scale.1) && usable(dash) && usable(gap)) {
+        return vec![run.to_vec()];
+    }
+    let mut cuts = 0usize;
     let mut current = vec![first];
     let mut drawing = true;
     let mut left = dash; // pixels left in the current dash or gap
     let mut prev = first;
-    for &p in &run[1..] {
+    for (i, &p) in run.iter().enumerate().skip(1) {
         let mut from = prev;
         let mut len = ((p.0 - from.0) * scale.0).hypot((p.1 - from.1) * scale.1);
+        if !len.is_finite() || cuts + (len / dash.min(gap)) as usize > MAX_DASHES {
+            // Too many dashes to be seen as dashes: the rest is solid.
+            current.push(p);
+            current.extend_from_slice(&run[i + 1..]);
+            out.push(current);
+            return out;
+        }
         while len > left {
+            cuts += 1;
             let f = left / len;
             let cut = (from.0 + f * (p.0 - from.0), from.1 + f * (p.1 - from.1));
             if drawing {
@@ -1380,10 +1398,17 @@ fn prepare_shape(plot: &ShapePlot) -> Result<ShapeFigure> {
 /// Ranges with margins and equal scales for a plotting area of `px` pixels.
 fn equal_ranges(bounds: (f64, f64, f64, f64), px: (u32, u32)) -> ((f64, f64), (f64, f64)) {
     let (x0, x1, y0, y1) = bounds;
-    let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-    let (mut w, mut h) = ((x1 - x0) * 1.16, (y1 - y0) * 1.16);
+    // Halves first: the sum of two huge coordinates would overflow.
+    let (cx, cy) = (x0 / 2.0 + x1 / 2.0, y0 / 2.0 + y1 / 2.0);
+    let largest = f64::MAX / 8.0;
+    let (mut w, mut h) = (((x1 - x0) * 1.16).min(largest), ((y1 - y0) * 1.16).min(largest));
+    // The smallest span shown: 1 nm, or what f64 still resolves into pixels this far from the
+    // origin. A subnormal span would make the pixel scale infinite and the dashes endless.
+    let smallest = (1e-6f64).max(cx.abs().max(cy.abs()) * 1e-12).min(largest);
     if w <= 0.0 && h <= 0.0 {
-        (w, h) = (10.0, 10.0);
+        (w, h) = (10f64.max(smallest), 10f64.max(smallest));
+    } else if w.max(h) < smallest {
+        (w, h) = (smallest, smallest);
     }
     let (pw, ph) = (f64::from(px.0.max(1)), f64::from(px.1.max(1)));
     // mm per pixel: the larger requirement wins, the other axis is padded.
@@ -2041,5 +2066,128 @@ mod tests {
         assert_eq!(fmt_short(0.25), "0.25");
         assert_eq!(fmt_short(-0.0), "0");
         assert_eq!(padded_range(0.0, 0.0), (-1.0, 1.0));
+    }
+
+    /// Runs `work` on a thread and fails if it has not returned within `seconds`, so a
+    /// figure that would loop fails this test instead of hanging the suite.
+    fn returns_within(seconds: u64, what: &str, work: impl FnOnce() + Send + 'static) {
+        let (done, finished) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            work();
+            let _ = done.send(());
+        });
+        finished
+            .recv_timeout(std::time::Duration::from_secs(seconds))
+            .unwrap_or_else(|_| panic!("{what}: did not return within {seconds} s"));
+    }
+
+    /// A circle of `radius` mm about `center`, with a pen-up move across it.
+    fn degenerate_shape(center: f64, radius: f64) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+        let circle = (0..=64)
+            .map(|k| {
+                let a = k as f64 / 64.0 * std::f64::consts::TAU;
+                [center + radius * a.cos(), center + radius * a.sin()]
+            })
+            .collect();
+        let travel = vec![[center - radius, center], [center + radius, center]];
+        (circle, travel)
+    }
+
+    #[test]
+    fn shape_figures_return_on_any_finite_geometry() {
+        // mm: a drawing scaled to 1e-310 (its points subnormal), a 5e-324 m line, a tiny drawing
+        // far from the origin, a huge one, and a point.
+        let cases: [(&str, f64, f64); 7] = [
+            ("scaled to 1e-310", 0.0, 5e-309),
+            ("a 5e-324 m line", 0.0, 5e-321),
+            ("the smallest subnormal", 0.0, 5e-324),
+            ("tiny far away", 1e6, 1e-12),
+            ("huge", 0.0, 1e300),
+            ("huge and far", 1e300, 1e290),
+            ("a point", 3.0, 0.0),
+        ];
+        for (what, center, radius) in cases {
+            returns_within(60, what, move || {
+                let dir = tempfile::tempdir().unwrap();
+                let (circle, travel) = degenerate_shape(center, radius);
+                let shape = ShapePlot {
+                    title: what,
+                    ideal: &circle,
+                    drawn: &circle,
+                    start: circle[0],
+                    travel: &travel,
+                    stroke_starts: &[circle[0]],
+                };
+                let written = write_shape(&dir.path().join("s.svg"), &dir.path().join("s.png"), &shape);
+                if let Ok(()) = written {
+                    let svg = std::fs::read_to_string(dir.path().join("s.svg")).unwrap();
+                    assert!(svg.len() < 5_000_000, "{what}: {} bytes of SVG", svg.len());
+                }
+            });
+        }
+    }
+
+    #[test]
+    fn torque_figures_return_on_degenerate_ranges() {
+        let cases: [(&str, f64, f64); 5] = [
+            ("subnormal time and values", 5e-324, 5e-324),
+            ("zero span", 0.0, 0.0),
+            ("huge values", 1.0, 1e300),
+            ("tiny values", 1.0, 1e-310),
+            ("huge time", 1e300, 1.0),
+        ];
+        for (what, dt, amplitude) in cases {
+            returns_within(60, what, move || {
+                let dir = tempfile::tempdir().unwrap();
+                let time: Vec<f64> = (0..100).map(|k| k as f64 * dt).collect();
+                let v = vec![time
+                    .iter()
+                    .enumerate()
+                    .map(|(k, _)| amplitude * (k as f64 * 0.3).sin())
+                    .collect::<Vec<f64>>()];
+                let series = [Series {
+                    label: "total",
+                    per_joint: &v,
+                }];
+                let boundaries = [time[50]];
+                let plot = TorquePlot {
+                    title: what,
+                    time: &time,
+                    series: &series,
+                    joint_labels: &["joint 1".to_string()],
+                    units: &["N m"],
+                    rated: &[Some(amplitude)],
+                    segment_boundaries: &boundaries,
+                };
+                let _ = write_torques(&dir.path().join("t.svg"), &dir.path().join("t.png"), &plot);
+            });
+        }
+    }
+
+    #[test]
+    fn dashes_and_ticks_are_bounded_on_degenerate_scales() {
+        let run = [(0.0, 0.0), (1.0, 0.0)];
+        for scale in [f64::INFINITY, 1e300, f64::MAX, 0.0, f64::NAN] {
+            let dashed = dashes(&run, (scale, scale), 6.0, 5.0);
+            let points: usize = dashed.iter().map(Vec::len).sum();
+            assert!(points <= 2 * MAX_DASHES + 4, "scale {scale}: {points} points");
+        }
+        for (lo, hi) in [
+            (0.0, 5e-324),
+            (0.0, 1e-310),
+            (-1e308, 1e308),
+            (1e300, 1e300 + 1e285),
+            (0.0, 0.0),
+        ] {
+            let t = nice_ticks(lo, hi, usize::MAX);
+            assert!(t.major.len() <= 1001 && t.minor.len() <= 1001, "[{lo}, {hi}]");
+            let ((x0, x1), (y0, y1)) = equal_ranges((lo, hi, lo, hi), (800, 600));
+            assert!(x1 > x0 && y1 > y0, "[{lo}, {hi}]: {x0} {x1}");
+            assert!(
+                ((x1 - x0) / 800.0).is_normal(),
+                "[{lo}, {hi}]: a normal scale, not {}",
+                x1 - x0
+            );
+        }
     }
 }
