@@ -34,9 +34,9 @@
 //! | `solver.cutoff` | above 0 and below 1 | a relative rank cutoff |
 //! | `solver.singular_threshold`, `solver.damping` | up to [`MAX_SINGULAR_VALUE`] = 10 | a Jacobian's singular values are about the arm's reach in m |
 //! | `solver.tracking_tolerance` | [`MIN_TRACKING_TOLERANCE_M`] = 1 nm to [`MAX_TRACKING_TOLERANCE_M`] = 1 m | finer than the integration's rounding, or coarser than the drawing, means nothing |
-//! | robot lengths (DH `a`, `d`, placements, tool offset, centres of mass) | `abs` up to [`MAX_ROBOT_LENGTH_M`] = 100 m | the largest arms reach a few m |
+//! | robot lengths (joint placements from DH `a`, `d` or URDF origins, the TCP offset) | `abs` up to [`MAX_ROBOT_LENGTH_M`] = 10 km a coordinate; centres of mass within twice that of their joint | the largest arms reach a few m, and a robot written in millimetres by mistake must still load for `scriber robot compare` to say so |
 //! | link and tool masses | up to [`MAX_MASS_KG`] = 10 000 kg | the heaviest industrial arms weigh 5 t in all |
-//! | inertia components | up to [`MAX_INERTIA_KG_M2`] = 10^5 kg m^2 | 10 t at 3 m |
+//! | inertia components | up to [`MAX_INERTIA_KG_M2`] = 10^12 kg m^2 | what 10 t at 10 km gives: no body within the mass and length bounds is refused |
 //! | gravity | up to [`MAX_GRAVITY_M_S2`] = 100 m/s^2 | 10 g |
 //! | joint limits (positions) | `abs` up to [`MAX_JOINT_VALUE`] | as joint values |
 //! | speed limits | up to [`MAX_JOINT_SPEED`] = 1000 rad/s (or m/s) | motors spin at most a few hundred rad/s |
@@ -94,12 +94,16 @@ pub const MAX_SINGULAR_VALUE: f64 = 10.0;
 pub const MIN_TRACKING_TOLERANCE_M: f64 = 1e-9;
 /// Largest tracking tolerance, m.
 pub const MAX_TRACKING_TOLERANCE_M: f64 = 1.0;
-/// Largest magnitude of a robot length (DH `a`, `d`, tool offset, centre of mass), m.
-pub const MAX_ROBOT_LENGTH_M: f64 = 100.0;
+/// Largest magnitude of a coordinate of a robot's joint placements and TCP offset, m. Far
+/// beyond any arm (a few m) so that a robot written in millimetres by mistake still loads
+/// and `scriber robot compare` can say so (a 3 m arm is 3000 "m" then).
+pub const MAX_ROBOT_LENGTH_M: f64 = 10_000.0;
 /// Largest mass of a link or tool, kg.
 pub const MAX_MASS_KG: f64 = 10_000.0;
-/// Largest magnitude of an inertia component, kg m^2.
-pub const MAX_INERTIA_KG_M2: f64 = 1e5;
+/// Largest magnitude of an inertia component, kg m^2: about what the mass and length bounds
+/// allow (10 t, 10 km), so it refuses only values of overflow scale, never a body the other
+/// bounds accept.
+pub const MAX_INERTIA_KG_M2: f64 = 1e12;
 /// Largest gravity magnitude, m/s^2.
 pub const MAX_GRAVITY_M_S2: f64 = 100.0;
 /// Largest joint speed limit, rad/s or m/s.

@@ -266,3 +266,129 @@ fn a_wall_facing_away_or_through_the_base_is_refused() {
     );
     refused(&on_wall("0.1"), &["wall.normal", "faces away"]);
 }
+
+/// A one-joint robot file with `replace` swapped in for the line starting with its key.
+fn robot_file(key: &str, line: &str) -> String {
+    let base = "name = \"one\"\ngravity = [0.0, 0.0, -9.81]\nlink_radii = [0.05]\n[[joints]]\na = 0.3\nalpha = 0.0\nd = 0.1\n\
+                mass = 2.0\ncom = [0.1, 0.0, 0.0]\ninertia = [0.01, 0.01, 0.01, 0.0, 0.0, 0.0]\nlimits = [-3.0, 3.0]\n\
+                max_velocity = 3.0\nmax_torque = 50.0\n[tool]\nxyz = [0.0, 0.0, 0.1]\nmass = 0.5\n";
+    let mut found = false;
+    let text: Vec<String> = base
+        .lines()
+        .map(|l| {
+            if l.starts_with(&format!("{key} =")) && !found {
+                found = true;
+                line.to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    assert!(found, "{key}");
+    text.join("\n") + "\n"
+}
+
+#[test]
+fn robot_file_numbers_are_range_checked() {
+    use scriber::model::robot_file::model_from_str;
+    let load = |text: &str| {
+        model_from_str(text, "one.toml")
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    };
+    load(&robot_file("mass", "mass = 2.0")).unwrap();
+    for (key, inside, outside, words) in [
+        (
+            "mass",
+            "mass = 9999.5",
+            "mass = 1e308",
+            &["joint 1", "mass", "10000 kg", "1e308"][..],
+        ),
+        (
+            "a",
+            "a = 9999",
+            "a = 1e300",
+            &["joint 1", "placement", "10000 m"][..],
+        ),
+        (
+            "d",
+            "d = -9999",
+            "d = -10000.5",
+            &["joint 1", "placement", "10000.5 m"][..],
+        ),
+        (
+            "com",
+            "com = [19999, 0, 0]",
+            "com = [30000, 0, 0]",
+            &["joint 1", "com", "20000 m"][..],
+        ),
+        (
+            "inertia",
+            "inertia = [9.9e11, 9.9e11, 9.9e11, 0, 0, 0]",
+            "inertia = [1e300, 1e300, 1e300, 0, 0, 0]",
+            &["joint 1", "inertia", "1000000000000 kg m^2"][..],
+        ),
+        (
+            "limits",
+            "limits = [-1000, 1000]",
+            "limits = [-1e300, 1]",
+            &["joint 1", "limits", "1000 rad"][..],
+        ),
+        (
+            "max_velocity",
+            "max_velocity = 1000",
+            "max_velocity = 1e9",
+            &["max_velocity", "1000 rad/s"][..],
+        ),
+        (
+            "max_torque",
+            "max_torque = 1e7",
+            "max_torque = 1e300",
+            &["max_torque", "10000000 N m"][..],
+        ),
+        (
+            "gravity",
+            "gravity = [0, 0, -100]",
+            "gravity = [0, 0, -1e300]",
+            &["gravity", "100 m/s^2"][..],
+        ),
+        (
+            "link_radii",
+            "link_radii = [2.0]",
+            "link_radii = [1e300]",
+            &["link_radii", "2 m"][..],
+        ),
+        (
+            "xyz",
+            "xyz = [0, 0, 9999]",
+            "xyz = [0, 0, 1e300]",
+            &["tool", "xyz", "10000 m"][..],
+        ),
+        ("mass", "mass = 2.0", "mass = 2.0", &[][..]),
+    ] {
+        load(&robot_file(key, inside)).unwrap_or_else(|e| panic!("{inside}: {e}"));
+        if words.is_empty() {
+            continue;
+        }
+        let err = load(&robot_file(key, outside)).expect_err(outside);
+        for word in words {
+            assert!(
+                err.contains(word),
+                "`{word}` missing from the error of {outside}: {err}"
+            );
+        }
+        assert!(!err.contains("0000000000000000"), "{err}");
+    }
+    // The tool's own mass is named as the tool's.
+    let tool_mass = robot_file("mass", "mass = 2.0").replace("mass = 0.5", "mass = 1e9");
+    let err = load(&tool_mass).unwrap_err();
+    assert!(
+        err.contains("tool") && err.contains("mass") && err.contains("10000 kg"),
+        "{err}"
+    );
+    // Fixed-length arrays in robot files too.
+    let err = load(&robot_file("com", "com = [0.1, 0, 0, 0]")).unwrap_err();
+    assert!(err.contains("exactly 3"), "{err}");
+    let err = load(&robot_file("gravity", "gravity = [0, 0, -9.81, 1]")).unwrap_err();
+    assert!(err.contains("exactly 3"), "{err}");
+}

@@ -219,6 +219,7 @@ impl DhRobot {
                 inertia: Inertial::inertia_from_components(tool.inertia),
             };
             in_tool.check().map_err(|(field, problem)| bad(field, problem))?;
+            super::ranges::check_tool(&in_tool, tool.xyz).map_err(|(field, problem)| bad(field, problem))?;
             let link_from_tool = Transform::from_xyz_rpy(tool.xyz, tool.rpy);
             joint_from_tcp = last_joint_from_link.compose(&link_from_tool);
             let tool_body = in_tool.transformed(&joint_from_tcp);

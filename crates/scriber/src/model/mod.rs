@@ -360,10 +360,17 @@ impl Model {
     /// not a finite number >= 0.
     pub fn with_link_radii(mut self, radii: &[f64], field: &str) -> Result<Model> {
         self.check_dimension(field, radii)?;
-        if let Some(bad) = radii.iter().find(|r| !(r.is_finite() && **r >= 0.0)) {
+        let largest = crate::limits::MAX_LINK_RADIUS_M;
+        if let Some(bad) = radii
+            .iter()
+            .find(|r| !(r.is_finite() && (0.0..=largest).contains(*r)))
+        {
             return Err(Error::InvalidModel {
                 field: "link_radii",
-                problem: format!("({field}) must be finite numbers >= 0 (m), one a joint, got {bad}"),
+                problem: format!(
+                    "({field}) must be finite numbers from 0 to {largest} m, one a joint, got {}",
+                    crate::limits::show(*bad)
+                ),
             });
         }
         self.link_radii = radii.iter().map(|&r| Some(r)).collect();
@@ -463,7 +470,7 @@ impl Model {
             inertia: Inertial::inertia_from_components(tool.inertia),
         };
         in_tool.check().map_err(|(field, problem)| bad(field, problem))?;
-        ranges::check_tool(&in_tool).map_err(|(field, problem)| bad(field, problem))?;
+        ranges::check_tool(&in_tool, tool.xyz).map_err(|(field, problem)| bad(field, problem))?;
         let joint_from_tcp = self
             .joint_from_tcp
             .compose(&Transform::from_xyz_rpy(tool.xyz, tool.rpy));

@@ -64,13 +64,15 @@ pub(super) fn check(
                 ),
             ));
         }
+        // The body's frame is the joint's: its link frame may be up to the bound away, and
+        // the centre of mass as far again from that.
         let com = body.com.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if com > MAX_ROBOT_LENGTH_M {
+        if com > 2.0 * MAX_ROBOT_LENGTH_M {
             return Err(bad(
                 "com",
                 format!(
-                    "must be within {} m of the link frame, got {} m",
-                    show(MAX_ROBOT_LENGTH_M),
+                    "must be within {} m of the joint, got {} m",
+                    show(2.0 * MAX_ROBOT_LENGTH_M),
                     show(com)
                 ),
             ));
@@ -132,9 +134,13 @@ pub(super) fn check(
     Ok(())
 }
 
-/// The tool's own mass, centre of mass and inertia against their bounds; the field at fault
-/// and the problem.
-pub(super) fn check_tool(tool: &Inertial) -> std::result::Result<(), (&'static str, String)> {
+/// The tool's offset `xyz`, its own mass, centre of mass and inertia against their bounds;
+/// the field at fault and the problem.
+pub(super) fn check_tool(tool: &Inertial, xyz: [f64; 3]) -> std::result::Result<(), (&'static str, String)> {
+    // Before the tool's mass is moved onto the last body, where a far offset would overflow.
+    if let Some(problem) = too_far(&Vec3::from(xyz)) {
+        return Err(("xyz", format!("the TCP {problem}")));
+    }
     if tool.mass > MAX_MASS_KG {
         return Err((
             "mass",

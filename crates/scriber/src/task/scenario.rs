@@ -318,9 +318,10 @@ fn load_robot(name: &str, tip: Option<&str>, base: &FsPath) -> Result<Model> {
         return Err(invalid(
             "robot",
             format!(
-                "`{name}` is neither a built-in robot ({}) nor a robot or URDF file ({} does not exist)",
+                "`{}` is neither a built-in robot ({}) nor a robot or URDF file ({} does not exist)",
+                limits::echo(name),
                 catalog::names().collect::<Vec<_>>().join(", "),
-                path.display()
+                limits::echo(&path.display().to_string())
             ),
         ));
     }

@@ -135,7 +135,7 @@ pub fn svg_strokes_from_str(svg: &str, source_name: &str, options: &SvgOptions) 
     if root.tag_name().name() != "svg" {
         return Err(fail(format!(
             "not an SVG file: the root element is <{}>, expected <svg>",
-            root.tag_name().name()
+            crate::limits::echo(root.tag_name().name())
         )));
     }
     if let Some(text) = root.descendants().find(|n| {
@@ -372,7 +372,10 @@ fn check_options(options: &SvgOptions) -> Result<Target, String> {
         if value.is_finite() && value > 0.0 {
             Ok(value)
         } else {
-            Err(format!("`{key}` must be a positive length in m, got {value}"))
+            Err(format!(
+                "`{key}` must be a positive length in m, got {}",
+                crate::limits::show(value)
+            ))
         }
     };
     if !options.center.iter().all(|c| c.is_finite()) {

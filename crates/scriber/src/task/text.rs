@@ -83,14 +83,17 @@ pub fn text_strokes(text: &str, options: &TextOptions) -> Result<Vec<Polyline>> 
             "height",
             format!(
                 "the cap height must be a positive length in m, got {}",
-                options.height
+                crate::limits::show(options.height)
             ),
         ));
     }
     if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
         return Err(invalid(
             "tolerance",
-            format!("must be a positive length in m, got {}", options.tolerance),
+            format!(
+                "must be a positive length in m, got {}",
+                crate::limits::show(options.tolerance)
+            ),
         ));
     }
     if !options.center.iter().all(|c| c.is_finite()) {
@@ -157,7 +160,10 @@ pub fn text_strokes(text: &str, options: &TextOptions) -> Result<Vec<Polyline>> 
     let (Some((left, right)), Some((bottom, top))) = (extent(&strokes, 0), extent(&strokes, 1)) else {
         return Err(invalid(
             "text",
-            format!("nothing to draw in {text:?}: only spaces and line breaks"),
+            format!(
+                "nothing to draw in {:?}: only spaces and line breaks",
+                crate::limits::echo(text)
+            ),
         ));
     };
     let shift = [
