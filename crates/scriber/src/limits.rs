@@ -162,7 +162,7 @@ pub fn check_positive(value: f64, high: f64, unit: &str) -> std::result::Result<
 
 /// Fixed-length arrays in files: exactly `N` numbers, so `[1, 0, 0, 5]` for a 3-vector is an
 /// error instead of being cut to 3. Use as `#[serde(deserialize_with = "exact")]` (with
-/// [`exact_option`] and [`exact_list`] for `Option` and `Vec` fields).
+/// [`exact::exact_option`] and [`exact::exact_list`] for `Option` and `Vec` fields).
 pub mod exact {
     use serde::de::{Deserialize, Deserializer, Error, IgnoredAny, SeqAccess, Visitor};
     use std::fmt;

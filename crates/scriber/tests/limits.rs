@@ -392,3 +392,36 @@ fn robot_file_numbers_are_range_checked() {
     let err = load(&robot_file("gravity", "gravity = [0, 0, -9.81, 1]")).unwrap_err();
     assert!(err.contains("exactly 3"), "{err}");
 }
+
+#[test]
+fn urdf_numbers_are_range_checked() {
+    use scriber::model::urdf::model_from_str;
+    let urdf = |mass: &str, xyz: &str, effort: &str| {
+        format!(
+            r#"<robot name="r"><link name="base"/>
+<link name="arm"><inertial><origin xyz="0.1 0 0"/><mass value="{mass}"/>
+<inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial></link>
+<joint name="j1" type="revolute"><parent link="base"/><child link="arm"/><origin xyz="{xyz}"/>
+<axis xyz="0 0 1"/><limit lower="-3" upper="3" velocity="3" effort="{effort}"/></joint></robot>"#
+        )
+    };
+    let load = |text: &str| {
+        model_from_str(text, "r.urdf", None)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    };
+    load(&urdf("10000", "0 0 9999", "1e7")).unwrap();
+    for (text, words) in [
+        (urdf("1e308", "0 0 0.1", "50"), ["`j1`", "mass", "10000 kg"]),
+        (urdf("2", "0 0 1e300", "50"), ["`j1`", "placement", "10000 m"]),
+        (
+            urdf("2", "0 0 0.1", "1e300"),
+            ["`j1`", "max_torque", "10000000 N m"],
+        ),
+    ] {
+        let err = load(&text).unwrap_err();
+        for word in words {
+            assert!(err.contains(word), "`{word}` missing: {err}");
+        }
+    }
+}

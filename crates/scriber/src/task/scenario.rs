@@ -1,5 +1,8 @@
 //! Scenario files (TOML): a drawing task for any arm, wall and drawing. Every field has a
 //! default; unknown keys are an error. See `examples/*.toml` for annotated files.
+//! Every number is checked against its bound in [`crate::limits`] (listed with the reasons
+//! in `docs/limits.md`), every fixed-length array for its exact length, and the wall must
+//! face the robot: its normal points from the wall towards the pen and the robot's base.
 //!
 //! ```toml
 //! robot = "ur3-report"               # built-in name, robot file or URDF (relative to this file)
