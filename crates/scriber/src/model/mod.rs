@@ -294,13 +294,16 @@ impl Model {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(bad(
                         "max_velocity",
-                        format!("must be a finite number > 0, got {v}"),
+                        format!("must be a finite number > 0, got {}", crate::limits::show(v)),
                     ));
                 }
             }
             if let Some(t) = joint.max_torque {
                 if !(t.is_finite() && t > 0.0) {
-                    return Err(bad("max_torque", format!("must be a finite number > 0, got {t}")));
+                    return Err(bad(
+                        "max_torque",
+                        format!("must be a finite number > 0, got {}", crate::limits::show(t)),
+                    ));
                 }
             }
         }
@@ -398,8 +401,9 @@ impl Model {
                     joint: i + 1,
                     field: "home",
                     problem: format!(
-                        "must be a finite value inside the joint's limits {:?}, got {value}",
-                        joint.limits
+                        "must be a finite value inside the joint's limits {:?}, got {}",
+                        joint.limits,
+                        crate::limits::show(*value)
                     ),
                 });
             }

@@ -186,7 +186,7 @@ impl Compiler<'_> {
             return Err(self.error(
                 element(),
                 Some("inertial mass value"),
-                format!("must be a finite number >= 0 kg, got {m}"),
+                format!("must be a finite number >= 0 kg, got {}", crate::limits::show(m)),
             ));
         }
         let t = &i.inertia;
@@ -419,7 +419,11 @@ impl Compiler<'_> {
             };
             let rating = |name: &str, value: f64| -> Result<Option<f64>> {
                 if value.is_nan() || value < 0.0 {
-                    return Err(self.joint_error(joint, &attr(name), format!("must be >= 0, got {value}")));
+                    return Err(self.joint_error(
+                        joint,
+                        &attr(name),
+                        format!("must be >= 0, got {}", crate::limits::show(value)),
+                    ));
                 }
                 Ok((value > 0.0 && value.is_finite()).then_some(value))
             };

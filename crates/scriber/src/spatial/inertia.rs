@@ -82,7 +82,10 @@ impl Inertial {
         if !(self.mass.is_finite() && self.mass >= 0.0) {
             return Err((
                 "mass",
-                format!("must be a finite number >= 0 kg, got {}", self.mass),
+                format!(
+                    "must be a finite number >= 0 kg, got {}",
+                    crate::limits::show(self.mass)
+                ),
             ));
         }
         if self.com.iter().any(|c| !c.is_finite()) {

@@ -405,7 +405,7 @@ fn positive(field: String, value: f64, what: &str) -> Result<()> {
     } else {
         Err(Error::InvalidScenario {
             field,
-            problem: format!("{what} must be a finite number > 0, got {value}"),
+            problem: format!("{what} must be a finite number > 0, got {}", show(value)),
         })
     }
 }
