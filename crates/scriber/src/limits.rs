@@ -18,6 +18,7 @@
 //! | strokes of a drawing | [`MAX_STROKES`] = 100 000 | stroke ordering is about linear beyond 2000 strokes, so this stays seconds |
 //! | segments of a drawing (drawn and pen-up) | [`MAX_SEGMENTS`] = 10^6 | each segment takes at least one sample |
 //! | polygon sides | [`MAX_POLYGON_SIDES`] = 100 000 | a circle is better drawn as a `circle` |
+//! | shape angles (`start_deg`, `sweep_deg`) | `abs` up to [`MAX_ANGLE_DEG`] = 3600 deg | ten turns: an arc of more retraces itself for nothing |
 //! | polyline points | [`MAX_SEGMENTS`] | as segments |
 //! | text length | [`MAX_TEXT_CHARS`] = 10 000 characters | a page of text |
 //! | SVG and text curve pieces | [`crate::task::svg::MAX_POINTS`] = 10^6 points, [`crate::task::svg::MAX_ARC_CUBICS`] a single arc | see [`crate::task::svg`] |
@@ -60,6 +61,8 @@ pub const MAX_SHAPES: usize = 100_000;
 pub const MAX_STROKES: usize = 100_000;
 /// Most segments (drawn and pen-up) in a drawing, and most points in a polyline.
 pub const MAX_SEGMENTS: usize = 1_000_000;
+/// Largest magnitude of a shape's angle (`start_deg`, `sweep_deg`), degrees: ten turns.
+pub const MAX_ANGLE_DEG: f64 = 3600.0;
 /// Most sides of a regular polygon.
 pub const MAX_POLYGON_SIDES: usize = 100_000;
 /// Longest text of a `text` shape, characters.

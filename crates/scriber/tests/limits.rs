@@ -115,6 +115,15 @@ fn shape_counts_are_bounded() {
     accepted(&polygon(100_000));
     refused(&polygon(100_001), &["drawing[0].sides", "100000"]);
     refused(&polygon(1_000_000_000), &["drawing[0].sides", "100000"]);
+    let arc =
+        |sweep: &str| format!("[[drawing.shapes]]\nshape = \"arc\"\nradius = 0.05\nsweep_deg = {sweep}\n");
+    accepted(&arc("-3600"));
+    refused(&arc("3600.5"), &["drawing[0].sweep_deg", "3600 deg"]);
+    refused(&arc("1e308"), &["drawing[0].sweep_deg", "3600 deg", "1e308"]);
+    refused(
+        "[[drawing.shapes]]\nshape = \"circle\"\nradius = 0.05\nstart_deg = -1e300\n",
+        &["drawing[0].start_deg", "3600 deg"],
+    );
     let text = |n: usize| {
         format!(
             "[[drawing.shapes]]\nshape = \"text\"\nheight = 0.01\ntext = \"{}\"\n",

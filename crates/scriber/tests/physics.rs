@@ -1819,8 +1819,9 @@ fn robot_files_round_trip_to_equal_descriptions_and_models() {
     awkward.joints[0].d = 5e-324;
     awkward.joints[1].theta = -0.0;
     awkward.joints[2].mass = 1.0 / 7.0;
-    awkward.joints[2].limits = Some([-1e10, 2.0_f64.sqrt()]);
+    // Extreme but inside scriber::limits (joint values within 1000, torques up to 1e7).
+    awkward.joints[2].limits = Some([-(1000.0 - 1e-12), 2.0_f64.sqrt()]);
     awkward.joints[2].max_velocity = Some(f64::MIN_POSITIVE);
-    awkward.joints[2].max_torque = Some(1e300);
+    awkward.joints[2].max_torque = Some(1e7 * (1.0 - f64::EPSILON));
     check_round_trip("awkward floats", &awkward);
 }

@@ -697,6 +697,7 @@ fn scenario_robot_tip_and_tool_keys_build_the_tooled_urdf_model() {
     let examples = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples"));
     let text = "robot = \"urdf/panda.urdf\"\ntip = \"panda_hand_tcp\"\n\
                 [start]\njoints = [0.0, -0.5, 0.0, -2.0, 0.0, 1.6, 0.8]\n\
+                [wall]\nnormal = [-1.0, 0.0, 0.0]\n\
                 [tool]\nxyz = [0.0, 0.0, 0.1]\nrpy = [0.0, 0.0, 0.3]\nmass = 0.05\ncom = [0.0, 0.0, -0.05]\n";
     let scenario = Scenario::from_str(text, "pen.toml", examples, "pen").unwrap();
     let model = &scenario.task.model;

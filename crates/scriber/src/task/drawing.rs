@@ -410,6 +410,14 @@ fn positive(field: String, value: f64, what: &str) -> Result<()> {
     }
 }
 
+/// Angles of shapes (start angles, sweeps) are bounded by [`limits::MAX_ANGLE_DEG`].
+fn angle_deg(field: String, value: f64) -> Result<()> {
+    let high = limits::MAX_ANGLE_DEG;
+    limits::check_range(value, -high, high, " deg")
+        .map(|_| ())
+        .map_err(|problem| Error::InvalidScenario { field, problem })
+}
+
 impl Shape {
     /// The shape's strokes, in drawing coordinates: one for every kind but `svg` and
     /// `text`, which give one a subpath or pen stroke. `field` names the shape in errors.
@@ -523,6 +531,8 @@ impl Shape {
             } => {
                 positive(f("radius"), *radius, "the radius")?;
                 positive(f("sweep_deg"), sweep_deg.abs(), "the sweep's magnitude")?;
+                angle_deg(f("sweep_deg"), *sweep_deg)?;
+                angle_deg(f("start_deg"), *start_deg)?;
                 vec![Segment::Arc {
                     center: *center,
                     radius: *radius,
@@ -537,6 +547,7 @@ impl Shape {
                 clockwise,
             } => {
                 positive(f("radius"), *radius, "the radius")?;
+                angle_deg(f("start_deg"), *start_deg)?;
                 vec![Segment::Arc {
                     center: *center,
                     radius: *radius,
@@ -576,6 +587,7 @@ impl Shape {
                         ),
                     });
                 }
+                angle_deg(f("start_deg"), *start_deg)?;
                 let vertex = |k: usize| {
                     let angle = start_deg.to_radians() + 2.0 * PI * k as f64 / *sides as f64;
                     [center[0] + radius * angle.cos(), center[1] + radius * angle.sin()]
