@@ -234,8 +234,9 @@ pub mod exact {
     }
 }
 
-/// Sample counts in files: a whole number from 1 to [`MAX_TOTAL_SAMPLES`], with a message
-/// that says so for a float (`1e12`), a negative number or one beyond the limit. Use as
+/// Sample counts in files: a whole number, with a message that says so (and gives the
+/// range, 1 to [`MAX_TOTAL_SAMPLES`]) for a float (`1e12`) or a negative number. The range
+/// itself is checked by the reader, which knows the key's full name. Use as
 /// `#[serde(default, deserialize_with = "samples::option")]` (or `samples::list`).
 pub mod samples {
     use super::MAX_TOTAL_SAMPLES;
@@ -257,11 +258,8 @@ pub mod samples {
         }
 
         fn visit_u64<E: Error>(self, value: u64) -> Result<Samples, E> {
-            if (1..=MAX_TOTAL_SAMPLES).contains(&value) {
-                Ok(Samples(value as usize))
-            } else {
-                Err(E::invalid_value(Unexpected::Unsigned(value), &self))
-            }
+            // Saturates on 32-bit targets; the reader's range check refuses it then.
+            Ok(Samples(usize::try_from(value).unwrap_or(usize::MAX)))
         }
 
         fn visit_i64<E: Error>(self, value: i64) -> Result<Samples, E> {
@@ -358,7 +356,10 @@ mod tests {
     fn sample_counts_are_whole_and_bounded() {
         let ok: Counts = toml::from_str("n = 10000000\nlist = [1, 2]").unwrap();
         assert_eq!((ok.n, ok.list), (Some(10_000_000), Some(vec![1, 2])));
-        for text in ["n = 1e12", "n = 10000001", "n = -3", "n = 0", "list = [5, 1.5]"] {
+        // Out of range but whole: left to the reader, which names the key.
+        let big: Counts = toml::from_str("n = 10000001").unwrap();
+        assert_eq!(big.n, Some(10_000_001));
+        for text in ["n = 1e12", "n = -3", "n = 10.0", "list = [5, 1.5]"] {
             let err = toml::from_str::<Counts>(text).unwrap_err().to_string();
             assert!(
                 err.contains("a whole number of samples from 1 to the limit of 10000000"),

@@ -68,7 +68,12 @@ fn sample_counts_and_durations_are_bounded() {
         "[timing]\nsamples_per_segment = 123456789012345678901234567890\n",
         &["samples_per_segment", "too large"],
     );
-    refused("[timing]\nsamples = [10, 0]\n", &["a whole number of samples"]);
+    refused("[timing]\nsamples = [0]\n", &["timing.samples", "10000000"]);
+    refused("[timing]\nsamples = [10, 2.5]\n", &["a whole number of samples"]);
+    refused(
+        "[timing]\nsamples_per_segment = 0\n",
+        &["timing.samples_per_segment", "from 1"],
+    );
     let line = "[[drawing.shapes]]\nshape = \"line\"\nfrom = [0, 0]\nto = [0.1, 0]\n";
     let euler = "[solver]\nmethod = \"euler\"\n";
     accepted(&format!("{euler}[timing]\nsegment_duration = 86400\n{line}"));
@@ -274,6 +279,20 @@ fn a_wall_facing_away_or_through_the_base_is_refused() {
         &["wall.point", "through the robot's base", "39.0 mm"],
     );
     refused(&on_wall("0.1"), &["wall.normal", "faces away"]);
+    // The table the arm stands on is a work surface: its plane holds the base origin.
+    accepted(
+        "robot = \"ur3\"\n[start]\non_wall = true\nguess_deg = [0, -60, 90, -120, -90, 0]\n\
+         [wall]\npoint = [0.3, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\nup = [1.0, 0.0, 0.0]\n\
+         [[drawing.shapes]]\nshape = \"line\"\nfrom = [0.0, 0.0]\nto = [0.0, 0.1]\n",
+    );
+    // Tilted 10 degrees off it, a plane 17 mm from the base origin cuts through the base.
+    let tilted = format!(
+        "robot = \"ur3\"\n[start]\non_wall = true\n[wall]\npoint = [0.1, 0.0, 0.0]\nnormal = [{}, 0.0, {}]\n\
+         [[drawing.shapes]]\nshape = \"line\"\nfrom = [0.0, 0.0]\nto = [0.0, 0.1]\n",
+        -(10f64.to_radians().sin()),
+        10f64.to_radians().cos()
+    );
+    refused(&tilted, &["wall.point", "through the robot's base"]);
 }
 
 /// A one-joint robot file with `replace` swapped in for the line starting with its key.

@@ -612,8 +612,10 @@ fn start_and_wall(
 }
 
 /// The robot's base must stand in front of the wall: on the side its normal points to (the
-/// pen's side), farther from the plane than the first link's radius. `point_given`: the
-/// wall's point is the file's `wall.point` (else it went through the start pen tip).
+/// pen's side), farther from the plane than the first link's radius unless the plane is the
+/// surface it stands on (normal within 5 degrees of the first joint's axis), like a table the
+/// arm is mounted on. `point_given`: the wall's point is the file's `wall.point` (else it
+/// went through the start pen tip).
 fn wall_faces_base(model: &Model, wall: &Wall, point_given: bool) -> Result<()> {
     let base = wall.distance(&Vec3::zeros());
     let radius = super::clearance::link_radius(model, 0);
@@ -623,7 +625,8 @@ fn wall_faces_base(model: &Model, wall: &Wall, point_given: bool) -> Result<()> 
         "wall.point (here the wall through the start pen tip)"
     };
     let n = wall.normal;
-    if base < 0.0 {
+    // A micrometre of slack: a wall through a computed pen tip carries rounding.
+    if base < -1e-6 {
         return Err(invalid(
             "wall.normal",
             format!(
@@ -635,7 +638,11 @@ fn wall_faces_base(model: &Model, wall: &Wall, point_given: bool) -> Result<()> 
             ),
         ));
     }
-    if base <= radius {
+    // The surface the robot stands on (normal along its first joint's axis, the base on the
+    // plane) is a real work surface, not a wall through the base.
+    let first_axis = model.joints()[0].parent_from_joint.rotation * Vec3::z();
+    let mounting_surface = n.dot(&first_axis) > (5f64).to_radians().cos();
+    if base <= radius && !mounting_surface {
         return Err(invalid(
             through,
             format!(
