@@ -42,7 +42,7 @@
 //! | joint limits (positions) | `abs` up to [`MAX_JOINT_VALUE`] | as joint values |
 //! | speed limits | up to [`MAX_JOINT_SPEED`] = 1000 rad/s (or m/s) | motors spin at most a few hundred rad/s |
 //! | rated torques | up to [`MAX_TORQUE_N_M`] = 10^7 N m (or N) | the largest arms' joints carry 10^5 N m |
-//! | values echoed in messages | [`MAX_ECHO_CHARS`] = 60 characters | a pasted 200 KB value gives a one-line message |
+//! | values echoed in messages | [`MAX_ECHO_CHARS`] = 60 characters; parser message lines [`MAX_MESSAGE_LINE_CHARS`] = 200 ([`cut_lines`]) | a pasted 200 KB value gives a short message |
 
 /// Largest number of samples of a run (the start plus one after every step, pen-up moves
 /// included).
@@ -133,6 +133,23 @@ pub fn echo(text: &str) -> String {
         None => text.to_string(),
         Some((cut, _)) => format!("{}... ({} characters)", &text[..cut], text.chars().count()),
     }
+}
+
+/// Longest line of a message from a parser (a TOML error's snippet echoes the file's line).
+pub const MAX_MESSAGE_LINE_CHARS: usize = 200;
+
+/// `message` with every line cut to [`MAX_MESSAGE_LINE_CHARS`] characters (with an
+/// ellipsis): for parser messages that echo the input, such as TOML's snippet of the line
+/// and serde's ``unknown variant `...` ``.
+pub fn cut_lines(message: &str) -> String {
+    message
+        .split('\n')
+        .map(|line| match line.char_indices().nth(MAX_MESSAGE_LINE_CHARS) {
+            None => line.to_string(),
+            Some((cut, _)) => format!("{}...", &line[..cut]),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// `Err(problem)` unless `value` is finite and within `[low, high]`; the problem names the
@@ -322,6 +339,19 @@ mod tests {
         // Never cuts inside a character.
         let wide = "é".repeat(100);
         assert!(echo(&wide).starts_with(&"é".repeat(MAX_ECHO_CHARS)));
+    }
+
+    #[test]
+    fn long_message_lines_are_cut() {
+        let snippet = format!("line 2\n  | shape = \"{}\"\n  |   ^^^", "q".repeat(200_000));
+        let cut = cut_lines(&snippet);
+        assert_eq!(cut.lines().count(), 3);
+        assert!(
+            cut.lines()
+                .all(|l| l.chars().count() <= MAX_MESSAGE_LINE_CHARS + 3),
+            "{cut}"
+        );
+        assert_eq!(cut_lines("short\nlines"), "short\nlines");
     }
 
     #[test]

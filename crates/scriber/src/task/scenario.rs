@@ -630,7 +630,9 @@ fn wall_faces_base(model: &Model, wall: &Wall, point_given: bool) -> Result<()> 
         return Err(invalid(
             "wall.normal",
             format!(
-                "the wall faces away from the robot: its normal ({:.4}, {:.4}, {:.4}) points away from the base, which is {:.1} mm behind the wall; the normal points out of the wall towards the pen and the robot: flip its sign",
+                "the wall faces away from the robot: its normal ({:.4}, {:.4}, {:.4}) points away from the \
+                 base, which is {:.1} mm behind the wall; the normal points out of the wall towards the pen \
+                 and the robot: flip its sign",
                 n.x,
                 n.y,
                 n.z,
@@ -646,7 +648,8 @@ fn wall_faces_base(model: &Model, wall: &Wall, point_given: bool) -> Result<()> 
         return Err(invalid(
             through,
             format!(
-                "the wall passes through the robot's base: the base origin is {:.1} mm from the wall, within the first link's radius of {:.1} mm: move the wall away from the base",
+                "the wall passes through the robot's base: the base origin is {:.1} mm from the wall, \
+                 within the first link's radius of {:.1} mm: move the wall away from the base",
                 base * 1e3,
                 radius * 1e3
             ),
