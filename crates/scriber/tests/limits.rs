@@ -129,6 +129,10 @@ fn shape_counts_are_bounded() {
         "[[drawing.shapes]]\nshape = \"circle\"\nradius = 0.05\nstart_deg = -1e300\n",
         &["drawing[0].start_deg", "3600 deg"],
     );
+    refused(
+        "[[drawing.shapes]]\nshape = \"text\"\ntext = \"HI\"\nheight = 1e300\n",
+        &["drawing[0].height", "at most 100 m", "1e300"],
+    );
     let text = |n: usize| {
         format!(
             "[[drawing.shapes]]\nshape = \"text\"\nheight = 0.01\ntext = \"{}\"\n",

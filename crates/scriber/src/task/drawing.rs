@@ -410,6 +410,17 @@ fn positive(field: String, value: f64, what: &str) -> Result<()> {
     }
 }
 
+/// An SVG's or a text's size: > 0 and at most [`MAX_DRAWING_SIZE_M`], checked before the
+/// reader flattens curves at a tolerance relative to it.
+fn size_at_most(field: String, value: f64, what: &str) -> Result<()> {
+    limits::check_positive(value, MAX_DRAWING_SIZE_M, " m")
+        .map(|_| ())
+        .map_err(|problem| Error::InvalidScenario {
+            field,
+            problem: format!("{what} {problem}"),
+        })
+}
+
 /// Angles of shapes (start angles, sweeps) are bounded by [`limits::MAX_ANGLE_DEG`].
 fn angle_deg(field: String, value: f64) -> Result<()> {
     let high = limits::MAX_ANGLE_DEG;
@@ -446,8 +457,8 @@ impl Shape {
                             problem: "needs width or height, m".into(),
                         })
                     }
-                    (Some(size), None) => positive(format!("{field}.width"), *size, "the width")?,
-                    (None, Some(size)) => positive(format!("{field}.height"), *size, "the height")?,
+                    (Some(size), None) => size_at_most(format!("{field}.width"), *size, "the width")?,
+                    (None, Some(size)) => size_at_most(format!("{field}.height"), *size, "the height")?,
                 }
                 positive(format!("{field}.tolerance"), *tolerance, "the tolerance")?;
                 let options = SvgOptions {
@@ -468,7 +479,7 @@ impl Shape {
                 center,
                 tolerance,
             } => {
-                positive(format!("{field}.height"), *height, "the height")?;
+                size_at_most(format!("{field}.height"), *height, "the height")?;
                 positive(format!("{field}.tolerance"), *tolerance, "the tolerance")?;
                 let length = text.chars().count();
                 if length > MAX_TEXT_CHARS {
