@@ -56,6 +56,7 @@
 pub mod algorithm;
 pub mod error;
 pub mod io;
+pub mod limits;
 pub mod math;
 pub mod model;
 pub mod spatial;

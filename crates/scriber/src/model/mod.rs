@@ -14,6 +14,7 @@ pub mod catalog;
 pub mod compare;
 mod data;
 pub mod dh;
+mod ranges;
 pub mod robot_file;
 pub mod urdf;
 
@@ -293,13 +294,16 @@ impl Model {
                 if !(v.is_finite() && v > 0.0) {
                     return Err(bad(
                         "max_velocity",
-                        format!("must be a finite number > 0, got {v}"),
+                        format!("must be a finite number > 0, got {}", crate::limits::show(v)),
                     ));
                 }
             }
             if let Some(t) = joint.max_torque {
                 if !(t.is_finite() && t > 0.0) {
-                    return Err(bad("max_torque", format!("must be a finite number > 0, got {t}")));
+                    return Err(bad(
+                        "max_torque",
+                        format!("must be a finite number > 0, got {}", crate::limits::show(t)),
+                    ));
                 }
             }
         }
@@ -309,6 +313,7 @@ impl Model {
                 problem: "the TCP placement must be finite".into(),
             });
         }
+        ranges::check(&joints, &bodies, &joint_from_tcp, &gravity)?;
         let link_frames = (0..joints.len())
             .map(|i| {
                 let link = &joints[i].joint_from_link;
@@ -358,10 +363,17 @@ impl Model {
     /// not a finite number >= 0.
     pub fn with_link_radii(mut self, radii: &[f64], field: &str) -> Result<Model> {
         self.check_dimension(field, radii)?;
-        if let Some(bad) = radii.iter().find(|r| !(r.is_finite() && **r >= 0.0)) {
+        let largest = crate::limits::MAX_LINK_RADIUS_M;
+        if let Some(bad) = radii
+            .iter()
+            .find(|r| !(r.is_finite() && (0.0..=largest).contains(*r)))
+        {
             return Err(Error::InvalidModel {
                 field: "link_radii",
-                problem: format!("({field}) must be finite numbers >= 0 (m), one a joint, got {bad}"),
+                problem: format!(
+                    "({field}) must be finite numbers from 0 to {largest} m, one a joint, got {}",
+                    crate::limits::show(*bad)
+                ),
             });
         }
         self.link_radii = radii.iter().map(|&r| Some(r)).collect();
@@ -389,8 +401,9 @@ impl Model {
                     joint: i + 1,
                     field: "home",
                     problem: format!(
-                        "must be a finite value inside the joint's limits {:?}, got {value}",
-                        joint.limits
+                        "must be a finite value inside the joint's limits {:?}, got {}",
+                        joint.limits,
+                        crate::limits::show(*value)
                     ),
                 });
             }
@@ -461,6 +474,7 @@ impl Model {
             inertia: Inertial::inertia_from_components(tool.inertia),
         };
         in_tool.check().map_err(|(field, problem)| bad(field, problem))?;
+        ranges::check_tool(&in_tool, tool.xyz).map_err(|(field, problem)| bad(field, problem))?;
         let joint_from_tcp = self
             .joint_from_tcp
             .compose(&Transform::from_xyz_rpy(tool.xyz, tool.rpy));
