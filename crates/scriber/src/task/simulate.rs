@@ -232,7 +232,13 @@ fn nodes(schedule: &Schedule) -> impl Iterator<Item = Node> + '_ {
     };
     std::iter::once(first).chain(segments.iter().enumerate().flat_map(move |(k, seg)| {
         (1..=seg.steps).map(move |j| {
-            let local = seg.duration * j as f64 / seg.steps as f64;
+            // The last sample ends exactly at `duration` (d * n / n may be an ulp off), so it
+            // is exactly the next segment's start time and sample times never go back.
+            let local = if j == seg.steps {
+                seg.duration
+            } else {
+                seg.duration * j as f64 / seg.steps as f64
+            };
             let (leave_segment, leave_local) = if j < seg.steps || k == last {
                 (k, local)
             } else {
