@@ -11,7 +11,7 @@
 //! | --- | --- | --- |
 //! | samples of a run (all segments, pen-up moves included) | [`MAX_TOTAL_SAMPLES`] = 10^7 | 10x the largest run documented (10^6); a CSV of about 3 GB |
 //! | duration of a run, and of one segment | [`MAX_DURATION_S`] = 86 400 s (1 day) | a drawing or polishing task takes minutes to hours |
-//! | sample rate (`rate`, `travel_rate`) | [`MAX_RATE_HZ`] = 100 kHz | 10x the fastest robot control loops (1-10 kHz) |
+//! | sample rate (`rate`, `travel_rate`; per-segment timing: `duration / samples` at least 1/[`MAX_RATE_HZ`] = 10 us) | [`MAX_RATE_HZ`] = 100 kHz | 10x the fastest robot control loops (1-10 kHz) |
 //! | speed (`speed`, `travel_speed`) | [`MAX_SPEED_M_S`] = 10 m/s | the fastest arms move their tool at a few m/s |
 //! | acceleration (`acceleration`, `travel_acceleration`) | [`MAX_ACCELERATION_M_S2`] = 1000 m/s^2 | 100 g, beyond any arm |
 //! | shapes in a drawing | [`MAX_SHAPES`] = 100 000 | a hand-written file has tens |

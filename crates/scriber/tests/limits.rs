@@ -50,9 +50,9 @@ fn every_example_scenario_loads() {
 #[test]
 fn sample_counts_and_durations_are_bounded() {
     // The report's arch: 5 drawn segments.
-    accepted("[timing]\nsamples_per_segment = 1999999\nsegment_duration = 20\n");
+    accepted("[timing]\nsamples_per_segment = 1999999\nsegment_duration = 100\n");
     refused(
-        "[timing]\nsamples_per_segment = 2000001\nsegment_duration = 20\n",
+        "[timing]\nsamples_per_segment = 2000001\nsegment_duration = 100\n",
         &["timing.samples", "limit of 10000000 samples"],
     );
     refused(
@@ -79,9 +79,24 @@ fn sample_counts_and_durations_are_bounded() {
     accepted(&format!("{euler}[timing]\nsegment_duration = 86400\n{line}"));
     // The whole run is bounded too: the arch's 5 segments of 17280 s make one day.
     accepted(&format!("{euler}[timing]\nsegment_duration = 17280\n"));
+    // Named as the file gives it: one duration for every segment.
     refused(
         "[timing]\nsegment_duration = 17281\n",
+        &["timing.segment_duration", "86400 s (one day)"],
+    );
+    refused(
+        "[timing]\ndurations = [17281]\n",
         &["timing.durations", "86400 s (one day)"],
+    );
+    // A step is at least 1/100 kHz = 10 us: 20 ms in 1000 samples is 20 us, 1 ms is 1 us.
+    accepted(&format!("{euler}[timing]\nsegment_duration = 0.02\n"));
+    refused(
+        "[timing]\nsegment_duration = 0.001\n",
+        &["timing.segment_duration", "segment 1", "step of 1e-6 s", "1e-5 s"],
+    );
+    refused(
+        "[timing]\ndurations = [40, 40, 1.8e-152, 40, 40]\n",
+        &["timing.durations", "segment 3"],
     );
     refused(
         "[timing]\nsegment_duration = 86400.1\n",
@@ -118,20 +133,23 @@ fn shape_counts_are_bounded() {
         format!("[timing]\nspeed = 0.01\nrate = 10\n[[drawing.shapes]]\nshape = \"polygon\"\nradius = 0.05\nsides = {sides}\n")
     };
     accepted(&polygon(100_000));
-    refused(&polygon(100_001), &["drawing[0].sides", "100000"]);
-    refused(&polygon(1_000_000_000), &["drawing[0].sides", "100000"]);
+    refused(&polygon(100_001), &["drawing.shapes[0].sides", "100000"]);
+    refused(&polygon(1_000_000_000), &["drawing.shapes[0].sides", "100000"]);
     let arc =
         |sweep: &str| format!("[[drawing.shapes]]\nshape = \"arc\"\nradius = 0.05\nsweep_deg = {sweep}\n");
     accepted(&arc("-3600"));
-    refused(&arc("3600.5"), &["drawing[0].sweep_deg", "3600 deg"]);
-    refused(&arc("1e308"), &["drawing[0].sweep_deg", "3600 deg", "1e308"]);
+    refused(&arc("3600.5"), &["drawing.shapes[0].sweep_deg", "3600 deg"]);
+    refused(
+        &arc("1e308"),
+        &["drawing.shapes[0].sweep_deg", "3600 deg", "1e308"],
+    );
     refused(
         "[[drawing.shapes]]\nshape = \"circle\"\nradius = 0.05\nstart_deg = -1e300\n",
-        &["drawing[0].start_deg", "3600 deg"],
+        &["drawing.shapes[0].start_deg", "3600 deg"],
     );
     refused(
         "[[drawing.shapes]]\nshape = \"text\"\ntext = \"HI\"\nheight = 1e300\n",
-        &["drawing[0].height", "at most 100 m", "1e300"],
+        &["drawing.shapes[0].height", "at most 100 m", "1e300"],
     );
     let text = |n: usize| {
         format!(
@@ -139,7 +157,10 @@ fn shape_counts_are_bounded() {
             "i".repeat(n)
         )
     };
-    let err = refused(&text(10_001), &["drawing[0].text", "10000", "10001 characters"]);
+    let err = refused(
+        &text(10_001),
+        &["drawing.shapes[0].text", "10000", "10001 characters"],
+    );
     assert!(err.len() < 400, "the text is cut: {err}");
 }
 

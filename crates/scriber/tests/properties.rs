@@ -373,7 +373,6 @@ proptest! {
 /// refused with an error, or runs to a summary with finite statistics, every sample it hands
 /// over finite and in time order; never a panic.
 #[test]
-#[ignore = "open: the inputs in fuzz/regressions/simulate/ still fail (sample-count overflow, absurd values accepted, time order)"]
 fn simulation_fuzz_finds_are_refused_or_run() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let mut files = 0;

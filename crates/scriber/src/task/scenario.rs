@@ -595,7 +595,18 @@ fn timing(t: &TimingFile, path: &Path) -> Result<Schedule> {
         acceleration: t.travel_acceleration,
         rate: t.travel_rate,
     };
-    timing.schedule_with_travel(path, &travel)
+    // The timing names its lists; the file may have given one value for every segment.
+    timing.schedule_with_travel(path, &travel).map_err(|e| match e {
+        Error::InvalidScenario { field, problem } => {
+            let field = match field.as_str() {
+                "timing.durations" if t.durations.is_none() => "timing.segment_duration".to_string(),
+                "timing.samples" if t.samples.is_none() => "timing.samples_per_segment".to_string(),
+                _ => field,
+            };
+            Error::InvalidScenario { field, problem }
+        }
+        other => other,
+    })
 }
 
 /// Start joints, the wall, and where the pen starts relative to the drawing (see the

@@ -255,6 +255,23 @@ impl Timing {
                             ),
                         ));
                     }
+                    // A step shorter than the fastest sampling scriber accepts turns any
+                    // motion into absurd joint rates and accelerations.
+                    let step = duration / steps as f64;
+                    if step < 1.0 / MAX_RATE_HZ {
+                        return Err(bad(
+                            "durations",
+                            format!(
+                                "segment {}: {} s in {steps} samples is a step of {} s, shorter than the limit of {} s \
+                                 ({} Hz): give the segment more time or fewer samples",
+                                k + 1,
+                                show(duration),
+                                show(step),
+                                show(1.0 / MAX_RATE_HZ),
+                                show(MAX_RATE_HZ)
+                            ),
+                        ));
+                    }
                 }
                 let drawing_time: f64 = durations.iter().sum();
                 let steps_total: f64 = samples.iter().map(|&n| n as f64).sum();
