@@ -88,7 +88,10 @@ pub fn resolve_with(name: &str, tip: Option<&str>, base: &Path) -> Result<Model>
         let source_name = path.display().to_string();
         // Read to the larger URDF bound; a TOML robot file is held to its own below.
         let text = crate::io::read_text_file(&path, "robot file", crate::io::MAX_URDF_BYTES)?;
-        if urdf::looks_like_urdf(&text) {
+        // A `.urdf` file is read as URDF whatever it holds, so that a broken one gets the XML
+        // reader's message rather than the TOML reader's.
+        let urdf_named = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+        if urdf_named || urdf::looks_like_urdf(&text) {
             return urdf::model_from_str(&text, &source_name, tip);
         }
         if text.len() as u64 > crate::io::MAX_ROBOT_FILE_BYTES {

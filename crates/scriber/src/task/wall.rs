@@ -29,13 +29,10 @@ impl Wall {
             field: format!("wall.{field}"),
             problem: problem.into(),
         };
-        if point
-            .iter()
-            .chain(normal.iter())
-            .chain(up.iter())
-            .any(|x| !x.is_finite())
-        {
-            return Err(bad("point", "point, normal and up must be finite"));
+        for (field, vector) in [("point", &point), ("normal", &normal), ("up", &up)] {
+            if vector.iter().any(|x| !x.is_finite()) {
+                return Err(bad(field, "must be finite numbers"));
+            }
         }
         let n = normal
             .try_normalize(1e-12)
