@@ -559,8 +559,9 @@ mod tests {
         );
         assert!(inside.sample_count() < 10_000_000);
         // Per segment: the steps of a segment, and their sum, are bounded without overflow.
+        // 100 s a segment keeps 10^7 - 1 steps above the 10 us step bound.
         let per_segment = |samples: Vec<usize>| Timing::PerSegment {
-            durations: vec![10.0],
+            durations: vec![100.0],
             samples,
         };
         let err = problem(per_segment(vec![usize::MAX]), &line(0.1));
