@@ -395,6 +395,8 @@ fn a_disk_that_fills_at_the_plots_leaves_the_previous_set() {
         stderr.contains(&format!("cannot write the plots into {}", out.display())),
         "says where:\n{stderr}"
     );
+    // Named as the user knows the files, never by the staging folder's temporary names.
+    assert!(!stderr.contains(".scriber-"), "{stderr}");
     assert_eq!(read_tree(&out), before, "the previous set, byte for byte");
     assert!(
         staging_folders(disk.path()).is_empty(),

@@ -161,8 +161,8 @@ pub fn write_torques(svg_path: &Path, png_path: &Path, plot: &TorquePlot) -> Res
         format!(
             "cannot write the torque plot \"{}\" to {} and {}",
             plot.title,
-            svg_path.display(),
-            png_path.display()
+            crate::output::set::shown(svg_path).display(),
+            crate::output::set::shown(png_path).display()
         )
     })
 }
@@ -185,8 +185,8 @@ pub fn write_shape(svg_path: &Path, png_path: &Path, plot: &ShapePlot) -> Result
         format!(
             "cannot write the shape plot \"{}\" to {} and {}",
             plot.title,
-            svg_path.display(),
-            png_path.display()
+            crate::output::set::shown(svg_path).display(),
+            crate::output::set::shown(png_path).display()
         )
     })
 }
@@ -233,7 +233,7 @@ fn write_both(svg_path: &Path, png_path: &Path, size: (u32, u32), fig: &impl Fig
     }
     let svg_tmp = Staged::beside(svg_path, ".svg")?;
     std::fs::write(svg_tmp.path(), svg.as_bytes())
-        .with_context(|| format!("cannot write {}", svg_tmp.path().display()))?;
+        .with_context(|| format!("cannot write {}", crate::output::set::shown(svg_path).display()))?;
 
     // PNG: the bitmap backend encodes by file extension, so the temporary file
     // ends in ".png".
@@ -242,8 +242,12 @@ fn write_both(svg_path: &Path, png_path: &Path, size: (u32, u32), fig: &impl Fig
         let root = BitMapBackend::new(png_tmp.path(), size).into_drawing_area();
         fig.draw(&root, true)
             .map_err(|e| anyhow!("rendering the PNG failed: {e}"))?;
-        root.present()
-            .map_err(|e| anyhow!("cannot encode the PNG into {}: {e}", png_tmp.path().display()))?;
+        root.present().map_err(|e| {
+            anyhow!(
+                "cannot write {}: {e}",
+                crate::output::set::shown(png_path).display()
+            )
+        })?;
     }
 
     svg_tmp.commit()?;
