@@ -99,9 +99,21 @@ pub enum Error {
         /// What was expected.
         problem: String,
     },
-    /// A numeric procedure did not converge (inverse kinematics, for example).
+    /// A numeric procedure did not converge. scriber's own solvers report the structured
+    /// [`Error::Ik`] and [`Error::Diverged`]; this variant stays for callers that build one.
     #[error("{0}")]
     NoSolution(String),
+    /// Inverse kinematics found no joint angles within the limits for a target.
+    #[error(transparent)]
+    Ik(#[from] Box<IkError>),
+    /// The simulation's joint state stopped being finite (the rate solve broke down).
+    #[error("the joint state stopped being finite at sample {sample} (t = {time:.3} s)")]
+    Diverged {
+        /// 0-based sample index.
+        sample: usize,
+        /// Time of that sample, s.
+        time: f64,
+    },
     /// An input file could not be read: missing, not a regular file, too large, not text.
     #[error(transparent)]
     Read(#[from] ReadError),
@@ -365,3 +377,46 @@ impl fmt::Display for ScenarioError {
 
 /// `Result` with scriber's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Inverse kinematics that found no joint angles within the limits putting the TCP at a
+/// position with the pen along an axis: what was asked, and the closest it came.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "inverse kinematics found no joint angles within the limits that put the TCP at \
+     ({:.4}, {:.4}, {:.4}) m with the pen along ({:.3}, {:.3}, {:.3}); of {starts} starts the closest \
+     was {closest_start} (start {closest_index}), with a residual of {residual:.3e} (m or rad); {}",
+    .position[0], .position[1], .position[2], .tool_axis[0], .tool_axis[1], .tool_axis[2],
+    self.why()
+)]
+pub struct IkError {
+    /// The TCP position asked for, m, base frame.
+    pub position: [f64; 3],
+    /// The pen direction asked for (unit vector, base frame).
+    pub tool_axis: [f64; 3],
+    /// How many starting guesses were tried.
+    pub starts: usize,
+    /// The start whose solve came closest (`the guess`, `home`, `mid-range`, ...).
+    pub closest_start: String,
+    /// Its 1-based number among the starts.
+    pub closest_index: usize,
+    /// Its residual (m or rad).
+    pub residual: f64,
+    /// The 1-based joints held at a limit at the closest solve.
+    pub held_at_limits: Vec<usize>,
+}
+
+impl IkError {
+    /// What probably stopped the solve.
+    fn why(&self) -> String {
+        let names: Vec<String> = self.held_at_limits.iter().map(|j| j.to_string()).collect();
+        let who = match names.as_slice() {
+            [] => return "no joint was at a limit there: the point is probably out of reach".to_string(),
+            [one] => format!("joint {one} was held at a limit"),
+            [rest @ .., last] => format!("joints {} and {last} were held at their limits", rest.join(", ")),
+        };
+        format!(
+            "{who} there: the limits blocked it (the point may be reachable only outside them), \
+             or the point is out of reach"
+        )
+    }
+}

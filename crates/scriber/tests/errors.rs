@@ -236,7 +236,19 @@ fn a_failed_start_solve_keeps_the_solver_error_as_its_source() {
         ("start.on_wall", Some(Location { line, column }))
     );
     let cause = error.source.as_deref().expect("the solver's error");
-    assert!(matches!(cause, Error::NoSolution(_)), "{cause:?}");
+    let Error::Ik(ik) = cause else {
+        panic!("the solver's structured error: {cause:?}")
+    };
+    // What was asked for, as fields: the circle's first point, 1 cm from the wall point
+    // in the wall's plane, and the pen along -normal (pointing up).
+    let offset = [ik.position[0], ik.position[1], ik.position[2] - 0.9];
+    let distance = offset.iter().map(|x| x * x).sum::<f64>().sqrt();
+    assert!(
+        (distance - 0.01).abs() < 1e-12 && offset[2].abs() < 1e-12,
+        "{ik:?}"
+    );
+    assert_eq!(ik.tool_axis, [0.0, 0.0, 1.0]);
+    assert!(ik.starts >= 1 && ik.closest_index <= ik.starts, "{ik:?}");
     assert!(error.to_string().ends_with(&cause.to_string()), "{error}");
 }
 

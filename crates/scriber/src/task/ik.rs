@@ -431,7 +431,7 @@ pub struct IkTarget {
 /// Converges when the position error is below `1e-9` m and the axis error below `1e-9` rad.
 ///
 /// # Errors
-/// [`Error::NoSolution`] when no start converges (target out of reach, or only reachable
+/// [`Error::Ik`] when no start converges (target out of reach, or only reachable
 /// outside the joint limits), saying which start came closest, by how much, and which joints
 /// were held at a limit there.
 pub fn solve_position_and_axis(model: &Model, target: &IkTarget, guess: &[f64]) -> Result<Vec<f64>> {
@@ -489,35 +489,15 @@ pub fn solve_position_and_axis(model: &Model, target: &IkTarget, guess: &[f64]) 
         return Ok(q);
     }
     let (index, closest) = closest.expect("at least one start");
-    let blocked = if closest.at_limits.is_empty() {
-        "no joint was at a limit there: the point is probably out of reach".to_string()
-    } else {
-        let names: Vec<String> = closest.at_limits.iter().map(|i| (i + 1).to_string()).collect();
-        let who = match names.as_slice() {
-            [one] => format!("joint {one} was held at a limit"),
-            [rest @ .., last] => format!("joints {} and {last} were held at their limits", rest.join(", ")),
-            [] => unreachable!("not empty"),
-        };
-        format!(
-            "{who} there: the limits blocked it (the point may be reachable only outside them), \
-             or the point is out of reach"
-        )
-    };
-    Err(Error::NoSolution(format!(
-        "inverse kinematics found no joint angles within the limits that put the TCP at \
-         ({:.4}, {:.4}, {:.4}) m with the pen along ({:.3}, {:.3}, {:.3}); of {} starts the closest \
-         was {} (start {}), with a residual of {:.3e} (m or rad); {blocked}",
-        target.position.x,
-        target.position.y,
-        target.position.z,
-        axis.x,
-        axis.y,
-        axis.z,
-        starts.len(),
-        starts[index].0,
-        index + 1,
-        closest.residual
-    )))
+    Err(Error::Ik(Box::new(crate::error::IkError {
+        position: target.position.into(),
+        tool_axis: axis.into(),
+        starts: starts.len(),
+        closest_start: starts[index].0.to_string(),
+        closest_index: index + 1,
+        residual: closest.residual,
+        held_at_limits: closest.at_limits.iter().map(|i| i + 1).collect(),
+    })))
 }
 
 /// Half the width of a joint's range, `pi` without limits (a revolute joint's half turn).

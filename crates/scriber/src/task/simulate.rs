@@ -465,7 +465,7 @@ impl Task {
 /// run early with `ControlFlow::Break`.
 ///
 /// # Errors
-/// [`Error::NoSolution`] if the joint state stops being finite (the solve broke down),
+/// [`Error::Diverged`] if the joint state stops being finite (the solve broke down),
 /// naming the sample and time.
 #[allow(clippy::needless_range_loop)] // joint-indexed numerics read best with indices
 pub fn simulate<F>(task: &Task, mut sink: F) -> Result<Summary>
@@ -511,10 +511,10 @@ where
     let mut stopped = false;
     for (index, node) in nodes(&task.schedule).enumerate() {
         if q.iter().any(|x| !x.is_finite()) {
-            return Err(Error::NoSolution(format!(
-                "the joint state stopped being finite at sample {index} (t = {:.3} s)",
-                node.time
-            )));
+            return Err(Error::Diverged {
+                sample: index,
+                time: node.time,
+            });
         }
         let p = &mut slots[index % 3];
         p.index = index;
