@@ -1,6 +1,7 @@
 //! Errors: one top-level [`Error`] that callers match on, wrapping one structured error per
 //! area of the library: reading files ([`ReadError`]), TOML documents ([`TomlError`]), robot
-//! files ([`RobotFileError`]) and scenarios ([`ScenarioError`]).
+//! files ([`RobotFileError`]), scenarios ([`ScenarioError`]) and inverse kinematics
+//! ([`IkError`]).
 //!
 //! Two rules hold for every error here, so both ways of printing one work:
 //! - its `Display` is complete: `to_string()` tells the whole story, from the scenario key
