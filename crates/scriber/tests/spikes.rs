@@ -208,7 +208,7 @@ fn a_wrist_flip_warns_of_a_speed_spike_from_the_wrist_at_the_predicted_time() {
 
 /// The same arm moving the other way stretches its elbow towards the workspace edge: the
 /// spike's cause is the elbow, and while it lasts the elbow (q3, straight at 0 in the UR's
-/// DH) is within 5 deg of straight, at the end of the line (the solver's damping below
+/// DH) is within 5 deg of straight (10 deg for accelerations), at the end of the line (the solver's damping below
 /// `singular_threshold` then caps the rates, so the episode may end a few samples early).
 #[test]
 fn the_workspace_edge_warns_of_a_spike_from_the_stretched_elbow() {
@@ -222,6 +222,7 @@ fn the_workspace_edge_warns_of_a_spike_from_the_stretched_elbow() {
     let end = rows.last().expect("samples").time;
     for w in &spikes {
         let Warning::Spike {
+            quantity,
             start_time,
             end_time,
             causes,
@@ -229,6 +230,12 @@ fn the_workspace_edge_warns_of_a_spike_from_the_stretched_elbow() {
         } = w
         else {
             panic!("{w}")
+        };
+        // Accelerations grow faster than speeds towards the edge (the rate of a 1/sigma
+        // speed), so they stand out from their typical level further from straight.
+        let (straight_within, late) = match quantity {
+            SpikeQuantity::Speed => (5f64, 0.99),
+            SpikeQuantity::Acceleration => (10f64, 0.98),
         };
         assert_eq!(
             near_singular(causes).map(|c| c.1),
@@ -240,13 +247,13 @@ fn the_workspace_edge_warns_of_a_spike_from_the_stretched_elbow() {
             .filter(|r| r.time >= *start_time && r.time <= *end_time)
         {
             assert!(
-                r.q[2].abs() < 5f64.to_radians(),
+                r.q[2].abs() < straight_within.to_radians(),
                 "{w}: q3 = {} at {}",
                 r.q[2],
                 r.time
             );
         }
-        assert!(*start_time > 0.99 * end, "{w}");
+        assert!(*start_time > late * end, "{w}");
         assert!(w.to_string().contains("elbow stretched out"), "{w}");
     }
 }
@@ -364,7 +371,18 @@ fn the_panda_example_has_no_spike() {
 fn a_spike_serialises_its_times_causes_and_unit() {
     let s = scenario(&wrist_flip_text("ur3", -5.0));
     let (summary, _) = run(&s);
-    let w = spike_warnings(&summary)[0];
+    let w = spike_warnings(&summary)
+        .into_iter()
+        .find(|w| {
+            matches!(
+                w,
+                Warning::Spike {
+                    quantity: SpikeQuantity::Speed,
+                    ..
+                }
+            )
+        })
+        .expect("a speed spike");
     let json = serde_json::to_value(w).unwrap();
     assert_eq!(json["kind"], "spike");
     assert_eq!(json["quantity"], "speed");
@@ -426,5 +444,94 @@ fn a_corner_at_full_speed_is_an_acceleration_spike_at_the_segment_end() {
 
     let quasi_static = text.replace("dynamics = \"full\"", "dynamics = \"quasi-static\"");
     let (summary, _) = run(&scenario(&quasi_static));
+    assert!(spike_warnings(&summary).is_empty(), "{:#?}", summary.warnings);
+}
+
+/// The wrist-flip line drawn by a 7-joint arm: the UR3 with a pen spindle (joint 7, about
+/// joint 6's axis; `tests/data/ur3_pen_spindle.toml`). The pen's path, and so the geometry
+/// of the closest approach, is the UR3's; the minimum-norm rates share joint 6's turn with
+/// the spindle. Passing 1.7 deg from alignment (smallest singular value 0.006 against a
+/// typical 0.07), the speeds peak at the predicted time and the accelerations, the rate of
+/// that peak, jump on its flanks to two orders of magnitude over their typical level: zero
+/// at the top of the speed peak, they peak once before and once after it, within the speed
+/// episode's width. Every episode names the wrist. Far from the singularity (the tool axis
+/// 17 deg above the horizontal) the same line gives no spike.
+#[test]
+fn a_seven_joint_arm_near_a_wrist_singularity_warns_of_acceleration_spikes_around_it() {
+    let text = wrist_flip_text("ur3_pen_spindle.toml", -5.0).replace(
+        "joints_deg = [0, -60, 60, -5, 20, 0]",
+        "joints_deg = [0, -60, 60, -5, 20, 0, 0]",
+    );
+    let s = scenario(&text);
+    assert_eq!(s.task.model.dof(), 7);
+    let (summary, rows) = run(&s);
+    let predicted = predicted_wrist_flip_time(&s, &rows);
+    let episodes: Vec<_> = summary
+        .warnings
+        .iter()
+        .filter_map(|w| match w {
+            Warning::Spike {
+                quantity,
+                start_time,
+                end_time,
+                peak_time,
+                peak,
+                typical,
+                causes,
+                ..
+            } => Some((
+                *quantity,
+                *start_time,
+                *end_time,
+                *peak_time,
+                *peak,
+                *typical,
+                causes,
+                w,
+            )),
+            _ => None,
+        })
+        .collect();
+    for e in &episodes {
+        assert_eq!(
+            near_singular(e.6).map(|c| c.1),
+            Some(Singularity::Wrist),
+            "{}",
+            e.7
+        );
+        assert!(e.7.to_string().contains("wrist"), "{}", e.7);
+    }
+    let speed: Vec<_> = episodes.iter().filter(|e| e.0 == SpikeQuantity::Speed).collect();
+    assert_eq!(speed.len(), 1, "{:#?}", summary.warnings);
+    let (_, start, end, peak_time, _, _, _, _) = *speed[0];
+    let dt = rows[1].time - rows[0].time;
+    assert!(
+        (peak_time - predicted).abs() < 0.05 * (end - start) + dt,
+        "speed peak at {peak_time}, predicted {predicted}"
+    );
+    let acceleration: Vec<_> = episodes
+        .iter()
+        .filter(|e| e.0 == SpikeQuantity::Acceleration)
+        .collect();
+    let before = acceleration.iter().find(|e| e.3 < predicted);
+    let after = acceleration.iter().find(|e| e.3 > predicted);
+    let (Some(before), Some(after)) = (before, after) else {
+        panic!(
+            "acceleration peaks on both flanks of {predicted}: {:#?}",
+            summary.warnings
+        )
+    };
+    for e in [before, after] {
+        assert!((e.3 - predicted).abs() < end - start, "{}", e.7);
+        assert!(e.4.abs() > 10.0 * e.5, "{}", e.7);
+        eprintln!(
+            "7-joint flip: qdd peak {:.3} rad/s^2 (typically {:.3e}) at t = {:.3} s, closest approach predicted at {predicted:.3} s",
+            e.4, e.5, e.3
+        );
+    }
+    eprintln!("7-joint flip: speed peak at t = {peak_time:.3} s, predicted {predicted:.3} s");
+
+    let far = text.replace("joints_deg = [0, -60, 60, -5,", "joints_deg = [0, -60, 60, -60,");
+    let (summary, _) = run(&scenario(&far));
     assert!(spike_warnings(&summary).is_empty(), "{:#?}", summary.warnings);
 }

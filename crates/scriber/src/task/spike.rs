@@ -14,7 +14,9 @@
 //!   conditioned as usual: `|v| / sigma_typ` for speeds, `(|a| + r |qd|^2) / sigma_typ` for
 //!   accelerations (`v`, `a` the ideal path's velocity and acceleration on either side of
 //!   the sample, `r |qd|^2` the size of `Jdot qd` with `r` the pen's distance from the
-//!   base), so the accelerations a speed profile asks for at its corners are not spikes;
+//!   base, `|qd|` capped at `|v| / sigma_typ` so that a speed spike does not explain its own
+//!   accelerations away), so the accelerations a speed profile asks for at its corners are
+//!   not spikes;
 //!   this third test is waived within two samples of a velocity jump of the timing.
 //!
 //! The first [`MIN_REFERENCE`] samples only set the typical level. Spiking samples less
@@ -27,7 +29,8 @@
 //!   typical value (the rate amplification `1/sigma_min` at least doubled) or below the
 //!   solver's threshold. With `u = [v; w]` the least singular direction of `J` and `J^T u`
 //!   the joint motion that would give it (the right singular vector, scaled): more than
-//!   half of `|J^T u|^2` on the last three joints: the wrist; else `v` along the line from
+//!   half of `|J^T u|^2` on the joints after the first three (4 to 6 of six, 4 to 7 of
+//!   seven): the wrist; else `v` along the line from
 //!   the shoulder (joint 2's origin) to the pen (|cos| > 0.7): the elbow stretched out, the
 //!   workspace edge; else the shoulder. The joints named are those with at least 30 % of
 //!   `|J^T u|`;
@@ -159,8 +162,9 @@ fn classify(data: &Data) -> (Singularity, Vec<usize>) {
         .map(|i| (0..6).map(|r| j[(r, i)] * u[r]).sum::<f64>())
         .collect();
     let size2 = motion.iter().map(|x| x * x).sum::<f64>();
+    // The wrist: every joint after the three that place it (4-6 of six, 4-7 of seven).
     let wrist_share = if motion.len() >= 6 {
-        motion[motion.len() - 3..].iter().map(|x| x * x).sum::<f64>() / size2
+        motion[3..].iter().map(|x| x * x).sum::<f64>() / size2
     } else {
         0.0
     };
@@ -239,7 +243,14 @@ impl SpikeDetector {
         for c in 0..self.channels.len() {
             let (values, demand) = match self.channels[c].quantity {
                 SpikeQuantity::Speed => (sample.qd, demand.0),
-                SpikeQuantity::Acceleration => (sample.qdd, demand.1 + lever * qd_size * qd_size),
+                SpikeQuantity::Acceleration => {
+                    // The usual Jacobian's speeds, not a spiking sample's own: a speed spike
+                    // would otherwise explain its own accelerations away.
+                    let usual = self.channels[c]
+                        .typical
+                        .map_or(qd_size, |(_, sigma)| qd_size.min(demand.0 / sigma));
+                    (sample.qdd, demand.1 + lever * usual * usual)
+                }
             };
             let (joint, value) = values
                 .iter()
