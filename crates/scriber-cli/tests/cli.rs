@@ -1507,6 +1507,11 @@ fn summary_json_and_the_printed_summary_open_with_the_verdict() {
     let peak = numbers(&summary["torque"]["peak"])[most];
     assert!(close(limiting["peak"].as_f64().unwrap().abs(), peak, 1e-15));
     assert_eq!(limiting["stroke"].as_u64(), Some(1));
+    // No spike in the report's quasi-static run: the peak is the drawing's.
+    assert_eq!(limiting["in_spike"], Value::Bool(false));
+    assert_eq!(limiting["set_by_spike"], Value::Bool(false));
+    assert!(limiting["spike"].is_null());
+    assert!(limiting["peak_without_inertia"].as_f64().unwrap() >= peak);
     // The overall headroom is the smallest of the joints' and names the joint that binds.
     let overall = verdict["force_headroom"].as_object().expect("a headroom");
     let per_joint = verdict["force_headroom_per_joint"].as_array().expect("a list");

@@ -6,7 +6,7 @@ use scriber::task::redundancy::joint_limit_margins;
 use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{Dynamics, Integrator};
 use scriber::task::summary::{JointStats, Summary, Violation, When};
-use scriber::task::verdict::Verdict;
+use scriber::task::verdict::{InSpike, Verdict};
 use scriber::task::warning::Warning;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
@@ -253,7 +253,7 @@ impl VerdictJson {
         let verdict = Verdict::of(summary);
         VerdictJson {
             feasible: verdict.feasible,
-            limiting_joint: verdict.limiting_joint.map(|j| LimitingJointJson {
+            limiting_joint: verdict.limiting_joint.clone().map(|j| LimitingJointJson {
                 joint: j.joint,
                 peak: j.peak,
                 rated: j.rated,
@@ -261,12 +261,17 @@ impl VerdictJson {
                 time_s: j.at.time,
                 segment: j.at.segment,
                 stroke: j.at.stroke,
+                in_spike: j.in_spike.is_some(),
+                set_by_spike: j.set_by_spike(),
+                peak_without_inertia: j.peak_without_inertia,
+                spike: j.in_spike,
             }),
             first_violations: FirstViolations(
                 verdict
                     .first_violations
                     .iter()
-                    .map(|v| FirstViolationJson {
+                    .zip(&verdict.first_violations_in_spike)
+                    .map(|(v, spike)| FirstViolationJson {
                         key: v.kind.key(),
                         joint: v.joint,
                         time_s: v.time,
@@ -277,6 +282,8 @@ impl VerdictJson {
                         samples: v.samples,
                         worst: v.worst,
                         what: v.describe(),
+                        in_spike: spike.is_some(),
+                        spike: spike.clone(),
                     })
                     .collect(),
             ),
@@ -338,6 +345,12 @@ struct LimitingJointJson {
     time_s: f64,
     segment: usize,
     stroke: usize,
+    /// Whether the peak falls inside a spike episode, whether the spike sets it (above
+    /// the joint's peak without inertial torques), and which episode.
+    in_spike: bool,
+    set_by_spike: bool,
+    peak_without_inertia: f64,
+    spike: Option<InSpike>,
 }
 
 /// The first violation of each kind, keyed by the kind's machine name, in verdict order.
@@ -366,6 +379,8 @@ struct FirstViolationJson {
     samples: usize,
     worst: f64,
     what: String,
+    in_spike: bool,
+    spike: Option<InSpike>,
 }
 
 #[derive(Serialize)]

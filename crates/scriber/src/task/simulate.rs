@@ -898,6 +898,9 @@ fn record_verdict(task: &Task, summary: &mut Summary, sample: &Sample, data: &Da
             *peak = Peak { value: tau, at: when };
         }
     }
+    for (i, peak) in summary.peaks_without_inertia.iter_mut().enumerate() {
+        *peak = peak.max((sample.tau[i] - sample.tau_inertial[i]).abs());
+    }
     // tau = (tau - contact) + f * (contact / f): exact in f, see `verdict`'s module docs.
     let force = task.contact.force;
     if force > 0.0 {

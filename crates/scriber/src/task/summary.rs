@@ -335,6 +335,10 @@ pub struct Summary {
     pub warnings: Vec<Warning>,
     /// The largest `|tau|` of each joint and when it happened.
     pub torque_peaks: Vec<Peak>,
+    /// The largest `|tau - tau_inertial|` of each joint (gravity and contact alone): what
+    /// the peak would be without inertial torques, so the verdict can tell a peak the
+    /// dynamics set from one the drawing sets.
+    pub peaks_without_inertia: Vec<f64>,
     /// Per joint, the pressing forces that keep it within its rating along the whole run
     /// (`None` for a joint without a rating, or for all joints when the run presses with
     /// 0 N, which leaves the contact direction's torque unknown).
@@ -380,6 +384,7 @@ impl Summary {
             violations: Vec::new(),
             warnings: Vec::new(),
             torque_peaks: vec![Peak::default(); n],
+            peaks_without_inertia: vec![0.0; n],
             headroom: model
                 .rated_torques()
                 .iter()

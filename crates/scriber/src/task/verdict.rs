@@ -15,11 +15,116 @@
 //! largest force `>= 0`, and the overall headroom the smallest of those, with the joint
 //! that binds and the sample where it binds. No search, no re-run: re-running at that force
 //! puts the binding joint's peak exactly on its rating.
+//!
+//! **Peaks inside spikes.** When the limiting joint's peak, or the first violation of a
+//! kind, falls inside a listed joint speed or acceleration spike episode
+//! ([`crate::task::spike`]; its first and last spiking samples, inclusive), the entry says
+//! so ([`InSpike`]), with the episode's causes (a near-singular Jacobian, a velocity jump of
+//! the timing ...). Inside is not yet caused by: the limiting peak is *set by the spike*
+//! ([`LimitingJoint::set_by_spike`]) only when it is also above the joint's largest
+//! `|tau - tau_inertial|` over the whole run, what gravity and contact alone give it; such a
+//! peak moves with the drawing's placement and speed near the singularity, not with the
+//! force. An acceleration episode is preferred over a speed one: torques follow the
+//! accelerations. Episodes past the listed ones
+//! ([`crate::task::spike::MAX_LISTED`]) are not checked.
+
+use serde::Serialize;
 
 use super::summary::{LinkClearance, Summary, Violation, ViolationKind, When};
+use super::warning::{Singularity, SpikeCause, SpikeQuantity, Warning};
+
+/// The spike episode a verdict entry falls inside (from its [`Warning::Spike`]).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InSpike {
+    /// Speed or acceleration.
+    pub quantity: SpikeQuantity,
+    /// 1-based joint of the episode's peak.
+    pub joint: usize,
+    /// First spiking sample, s.
+    #[serde(rename = "start_time_s")]
+    pub start_time: f64,
+    /// Last spiking sample, s.
+    #[serde(rename = "end_time_s")]
+    pub end_time: f64,
+    /// The episode's peak, s.
+    #[serde(rename = "peak_time_s")]
+    pub peak_time: f64,
+    /// What was found at the episode (empty: no cause identified).
+    pub causes: Vec<SpikeCause>,
+}
+
+impl InSpike {
+    /// The listed spike episode of `summary` that contains `time`, an acceleration one
+    /// first.
+    pub fn containing(summary: &Summary, time: f64) -> Option<InSpike> {
+        let mut found: Option<InSpike> = None;
+        for w in &summary.warnings {
+            if let Warning::Spike {
+                quantity,
+                joint,
+                start_time,
+                end_time,
+                peak_time,
+                causes,
+                ..
+            } = w
+            {
+                if *start_time <= time && time <= *end_time {
+                    let better = found.as_ref().is_none_or(|f| {
+                        f.quantity == SpikeQuantity::Speed && *quantity == SpikeQuantity::Acceleration
+                    });
+                    if better {
+                        found = Some(InSpike {
+                            quantity: *quantity,
+                            joint: *joint,
+                            start_time: *start_time,
+                            end_time: *end_time,
+                            peak_time: *peak_time,
+                            causes: causes.clone(),
+                        });
+                    }
+                }
+            }
+        }
+        found
+    }
+
+    /// "inside an acceleration spike near a wrist singularity (t = 5.300 to 5.725 s)".
+    pub fn clause(&self) -> String {
+        let what = match self.quantity {
+            SpikeQuantity::Speed => "a speed",
+            SpikeQuantity::Acceleration => "an acceleration",
+        };
+        let causes: Vec<String> = self
+            .causes
+            .iter()
+            .map(|c| match c {
+                SpikeCause::NearSingular { singularity, .. } => match singularity {
+                    Singularity::Wrist => "near a wrist singularity".to_string(),
+                    Singularity::Elbow => "near an elbow singularity (the workspace edge)".to_string(),
+                    Singularity::Shoulder => "near a shoulder singularity".to_string(),
+                },
+                SpikeCause::JointLimit { joint, .. } => {
+                    format!("with joint {joint} beyond its position limit")
+                }
+                SpikeCause::SegmentBoundary { .. } => "at a velocity jump of the timing".to_string(),
+                SpikeCause::PenTransition { .. } => "at a pen lift or landing".to_string(),
+            })
+            .collect();
+        let causes = if causes.is_empty() {
+            "of unidentified cause".to_string()
+        } else {
+            causes.join(" and ")
+        };
+        format!(
+            "inside {what} spike {causes} (t = {:.3} to {:.3} s)",
+            self.start_time, self.end_time
+        )
+    }
+}
 
 /// The joint with the largest peak torque as a share of its rating.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct LimitingJoint {
     /// 1-based joint.
     pub joint: usize,
@@ -31,6 +136,19 @@ pub struct LimitingJoint {
     pub share: f64,
     /// When the peak happened.
     pub at: When,
+    /// The spike episode the peak falls inside, if any.
+    pub in_spike: Option<InSpike>,
+    /// The joint's largest `|tau - tau_inertial|` over the run, N m (N): its peak without
+    /// inertial torques.
+    pub peak_without_inertia: f64,
+}
+
+impl LimitingJoint {
+    /// Whether a spike sets the peak: it falls inside a spike episode and is above anything
+    /// gravity and contact alone give the joint along the drawing.
+    pub fn set_by_spike(&self) -> bool {
+        self.in_spike.is_some() && self.peak.abs() > self.peak_without_inertia
+    }
 }
 
 /// The largest pressing force within every rating.
@@ -54,6 +172,8 @@ pub struct Verdict {
     pub limiting_joint: Option<LimitingJoint>,
     /// The earliest violation of each kind that occurred, in [`ViolationKind::ALL`]'s order.
     pub first_violations: Vec<Violation>,
+    /// For each of `first_violations`, the spike episode it falls inside, if any.
+    pub first_violations_in_spike: Vec<Option<InSpike>>,
     /// The largest pressing force within every rating; `None` without ratings or at 0 N.
     pub headroom: Option<Headroom>,
     /// The closest approach of any link (the pen's excepted) to the wall.
@@ -75,13 +195,19 @@ impl Verdict {
                     rated,
                     share: peak.value.abs() / rated,
                     at: peak.at,
+                    in_spike: None,
+                    peak_without_inertia: summary.peaks_without_inertia.get(i).copied().unwrap_or(0.0),
                 })
             })
             .fold(None, |best: Option<LimitingJoint>, j| match best {
                 Some(b) if b.share >= j.share => Some(b),
                 _ => Some(j),
+            })
+            .map(|j| LimitingJoint {
+                in_spike: InSpike::containing(summary, j.at.time),
+                ..j
             });
-        let first_violations = ViolationKind::ALL
+        let first_violations: Vec<Violation> = ViolationKind::ALL
             .iter()
             .filter_map(|&kind| {
                 summary
@@ -92,6 +218,10 @@ impl Verdict {
                     .cloned()
             })
             .collect();
+        let first_violations_in_spike = first_violations
+            .iter()
+            .map(|v| InSpike::containing(summary, v.time))
+            .collect();
         let headroom = summary
             .force_headroom()
             .map(|(force, joint, at)| Headroom { force, joint, at });
@@ -99,6 +229,7 @@ impl Verdict {
             feasible: summary.violations.is_empty(),
             limiting_joint,
             first_violations,
+            first_violations_in_spike,
             headroom,
             link_clearance: summary.link_clearance,
         }
@@ -127,8 +258,24 @@ impl Verdict {
                 j.at.segment,
                 j.at.stroke
             ));
+            if let Some(spike) = &j.in_spike {
+                let verdict = if j.set_by_spike() {
+                    format!(
+                        ": the peak is set by the spike, not the drawing (without inertial torques the joint peaks at {:.4})",
+                        j.peak_without_inertia
+                    )
+                } else {
+                    format!(
+                        "; without inertial torques the joint peaks at least as high ({:.4}), so the drawing sets the peak, not the spike",
+                        j.peak_without_inertia
+                    )
+                };
+                if let Some(line) = lines.last_mut() {
+                    line.push_str(&format!(", {}{verdict}", spike.clause()));
+                }
+            }
         }
-        for v in &self.first_violations {
+        for (k, v) in self.first_violations.iter().enumerate() {
             let who = match v.kind {
                 ViolationKind::WallCrossing => format!("link {}", v.joint),
                 _ if v.joint == 0 => "pen".to_string(),
@@ -144,6 +291,11 @@ impl Verdict {
                 v.value,
                 v.limit
             ));
+            if let Some(spike) = self.first_violations_in_spike.get(k).and_then(Option::as_ref) {
+                if let Some(line) = lines.last_mut() {
+                    line.push_str(&format!(", {}", spike.clause()));
+                }
+            }
         }
         match &self.headroom {
             Some(Headroom {
