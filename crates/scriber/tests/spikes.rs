@@ -265,7 +265,8 @@ fn the_workspace_edge_warns_of_a_spike_from_the_stretched_elbow() {
 
 /// Joint 4 limited at -1.5 rad: the flip drives it past, mid-path. Positions are not
 /// clamped, so the motion (and the spike) is the same as without the limit, and the
-/// warning adds the limit to the cause, at the time the joint passes -1.5.
+/// warning adds the limit to the cause, at the time the joint passes -1.5. The verdict's
+/// first joint-limit violation falls inside that episode and says so.
 #[test]
 fn a_joint_limit_reached_mid_flip_is_named_with_the_spike() {
     let s = scenario(&wrist_flip_text("ur3_tight_wrist.toml", -5.0));
@@ -288,6 +289,26 @@ fn a_joint_limit_reached_mid_flip_is_named_with_the_spike() {
     assert_eq!(joint, 4);
     assert!(time >= crossed, "{time} {crossed}");
     assert!(text.contains("joint 4 beyond its position limit"), "{text}");
+    // The verdict's first joint-limit violation is inside the flip's speed spike.
+    let verdict = Verdict::of(&summary);
+    let k = verdict
+        .first_violations
+        .iter()
+        .position(|v| v.kind == ViolationKind::PositionLimit)
+        .expect("a first joint-limit violation");
+    let spike = verdict.first_violations_in_spike[k]
+        .as_ref()
+        .expect("inside a spike");
+    assert!(
+        spike.start_time <= crossed && crossed <= spike.end_time,
+        "{spike:?}"
+    );
+    let lines = verdict.lines(&summary).join("\n");
+    assert!(
+        lines.contains("first joint limit: joint 4")
+            && lines.contains("near a wrist singularity and with joint 4 beyond its position limit"),
+        "{lines}"
+    );
 }
 
 /// Far from any singularity (the tool axis 17 deg above the horizontal), the same line gives
