@@ -48,7 +48,7 @@ use crate::model::{Data, JointKind};
 /// A sample spikes above this many times the typical level ...
 pub const FACTOR: f64 = 5.0;
 /// ... and this many times what the path asks through the typical Jacobian.
-pub const EXPLAINED_FACTOR: f64 = 3.0;
+pub const EXPLAINED_FACTOR: f64 = 5.0;
 /// Joint speeds below this never spike, rad/s (or m/s).
 pub const SPEED_FLOOR: f64 = 0.05;
 /// Joint accelerations below this never spike, rad/s^2 (or m/s^2).
@@ -380,7 +380,9 @@ impl Channel {
         let spiking = match self.typical {
             Some((typical, typical_sigma)) => {
                 let explained = demand / typical_sigma;
-                level > self.floor && level > FACTOR * typical && (level > FACTOR * explained || jump_nearby)
+                level > self.floor
+                    && level > FACTOR * typical
+                    && (level > EXPLAINED_FACTOR * explained || jump_nearby)
             }
             None => false,
         };
