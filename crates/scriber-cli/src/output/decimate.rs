@@ -102,6 +102,32 @@ impl TorqueEnvelope {
 mod tests {
     use super::*;
 
+    /// A sample of a one-joint run with torque `tau` and every other value zero.
+    fn one_joint_sample<'a>(index: usize, time: f64, tau: &'a [f64], zero: &'a [f64]) -> Sample<'a> {
+        Sample {
+            index,
+            time,
+            segment: 1,
+            stroke: 1,
+            pen_down: true,
+            q: zero,
+            qd: zero,
+            qdd: zero,
+            tcp: Default::default(),
+            ideal: Default::default(),
+            tracking_error: 0.0,
+            orientation_error: 0.0,
+            wrench: [0.0; 6],
+            tau,
+            tau_gravity: zero,
+            tau_contact: zero,
+            tau_inertial: zero,
+            manipulability: 0.0,
+            sigma_min: 0.0,
+            rank: 1,
+        }
+    }
+
     #[test]
     fn buckets_keep_every_extreme_and_the_last_sample() {
         // 10 samples in buckets of 3: [0,1,2] [3,4,5] [6,7,8] [9]; joint 1's torque is a
@@ -112,28 +138,7 @@ mod tests {
         let mut closed = 0;
         for i in 0..10 {
             let tau = tau_of(i);
-            let sample = Sample {
-                index: i,
-                time: i as f64 * 0.5,
-                segment: 1,
-                stroke: 1,
-                pen_down: true,
-                q: &zero,
-                qd: &zero,
-                qdd: &zero,
-                tcp: Default::default(),
-                ideal: Default::default(),
-                tracking_error: 0.0,
-                orientation_error: 0.0,
-                wrench: [0.0; 6],
-                tau: &tau,
-                tau_gravity: &zero,
-                tau_contact: &zero,
-                tau_inertial: &zero,
-                manipulability: 0.0,
-                sigma_min: 0.0,
-                rank: 1,
-            };
+            let sample = one_joint_sample(i, i as f64 * 0.5, &tau, &zero);
             closed += usize::from(envelope.add(&sample));
         }
         assert_eq!(closed, 3);
@@ -154,28 +159,7 @@ mod tests {
         let mut envelope = TorqueEnvelope::new(samples, 1000, 1);
         for i in 0..samples {
             let tau = [values[i % values.len()]];
-            let sample = Sample {
-                index: i,
-                time: i as f64 * 5e-324,
-                segment: 1,
-                stroke: 1,
-                pen_down: true,
-                q: &zero,
-                qd: &zero,
-                qdd: &zero,
-                tcp: Default::default(),
-                ideal: Default::default(),
-                tracking_error: 0.0,
-                orientation_error: 0.0,
-                wrench: [0.0; 6],
-                tau: &tau,
-                tau_gravity: &zero,
-                tau_contact: &zero,
-                tau_inertial: &zero,
-                manipulability: 0.0,
-                sigma_min: 0.0,
-                rank: 1,
-            };
+            let sample = one_joint_sample(i, i as f64 * 5e-324, &tau, &zero);
             envelope.add(&sample);
         }
         envelope.flush();
