@@ -227,20 +227,20 @@ fn resolve(out: &Path) -> Result<PathBuf> {
     Ok(target)
 }
 
-/// Creates `parent/PREFIXPID-XXXXXXXX`, private to this process until the swap.
+/// Creates `parent/PREFIXPID-XXXXXXXX`, this process's until the swap: kept (not removed
+/// on drop by `tempfile`), since [`OutputSet`] decides its fate.
 fn create_staging(parent: &Path, prefix: &str) -> std::io::Result<PathBuf> {
-    let pid = std::process::id();
-    let seed = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.subsec_nanos());
-    let mut attempt = 0u32;
-    loop {
-        let path = parent.join(format!("{prefix}{pid}-{:08x}", seed.wrapping_add(attempt)));
-        match std::fs::create_dir(&path) {
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 100 => attempt += 1,
-            result => return result.map(|()| path),
-        }
+    let name_start = format!("{prefix}{}-", std::process::id());
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&name_start).rand_bytes(8);
+    // An ordinary folder (0777 less the umask, as `mkdir` makes), not a private one: it
+    // becomes the output folder.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o777));
     }
+    builder.tempdir_in(parent).map(tempfile::TempDir::keep)
 }
 
 /// Removes the staging folders beside the output folder whose process is gone; returns them.

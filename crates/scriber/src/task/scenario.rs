@@ -391,14 +391,7 @@ fn robot(file: &ScenarioFile, base: &FsPath) -> Result<Model> {
         for &radius in radii {
             in_range("wall.link_radii", radius, 0.0, limits::MAX_LINK_RADIUS_M, " m")?;
         }
-        model = model
-            .with_link_radii(radii, "wall.link_radii")
-            .map_err(|e| match e {
-                Error::InvalidModel { problem, .. } => {
-                    invalid("wall.link_radii", problem.replace("(wall.link_radii) ", ""))
-                }
-                other => other,
-            })?;
+        model = model.with_link_radii(radii, "wall.link_radii")?;
     }
     Ok(model)
 }
