@@ -171,7 +171,7 @@ fn show_joints(model: &Model) {
 }
 
 fn compare(args: &crate::cli::CompareArgs) -> Result<ExitCode> {
-    use scriber::model::compare::{self, CompareOptions, PoseDifference};
+    use scriber::algorithm::compare::{self, CompareOptions, PoseDifference};
     let here = std::path::Path::new(".");
     let a = catalog::resolve_with(&args.a, args.tip_a.as_deref(), here)
         .map_err(|e| anyhow::anyhow!("model A: {e}"))?;

@@ -17,6 +17,13 @@ pub type Jacobian = nalgebra::Matrix6xX<f64>;
 /// A wrench `[fx, fy, fz, mx, my, mz]` (N, N m).
 pub type Wrench = [f64; 6];
 
+/// A point or vector in wall coordinates `(right, up)`, m.
+pub type Point2 = [f64; 2];
+/// A point in wall coordinates with a height above the wall: `(right, up, height)`, m.
+pub type Point3 = [f64; 3];
+/// A run of points the pen draws without lifting, wall coordinates, m.
+pub type Polyline = Vec<Point2>;
+
 /// The skew-symmetric matrix of `v`: `skew(v) * u == v.cross(&u)`.
 pub fn skew(v: &Vec3) -> Mat3 {
     Mat3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)

@@ -14,12 +14,17 @@
 //! | [`static_torque`] | `g(q) - J(q)^T F` | kinematics + `jacobian`, `gravity`, `tau` |
 //! | [`manipulability`] | `sqrt(det(J J^T))` | kinematics + `jacobian` |
 //!
+//!
+//! [`compare`] runs these algorithms on two models of one arm (a DH table and a URDF, say)
+//! to say whether they agree.
+//!
 //! All lengths of `q`, `qd`, `qdd` must equal [`Model::dof`](crate::Model::dof); the
 //! functions panic otherwise (check user input with
 //! [`Model::check_dimension`](crate::Model::check_dimension) first).
 //!
 //! [`Data`]: crate::Data
 
+pub mod compare;
 mod crba;
 mod gravity;
 mod jacobian;

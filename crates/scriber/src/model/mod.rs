@@ -11,7 +11,6 @@
 //! with z of its joint frame and compile into it too, so every algorithm serves them all.
 
 pub mod catalog;
-pub mod compare;
 mod data;
 pub mod dh;
 mod ranges;

@@ -51,158 +51,27 @@
 //! **Spikes.** Joint speed and acceleration spikes are found and explained as the samples
 //! pass, see [`spike`](super::spike).
 
-use super::drawing::Path;
-use super::ik::{orientation_error, DampedSolve, SolveScratch};
-use super::redundancy::NullSpace;
-use super::summary::{LinkClearance, Peak, Summary, ViolationKind, When};
-use super::timing::{PathState, Schedule};
-use super::warning::Warning;
-use super::Wall;
+//!
+//! Where things are: [`task`] holds the [`Task`] and [`Sample`] types, this file the loop,
+//! [`stencil`] the derivative weights, [`spike`] the spike detector; the statistics are added
+//! up by [`Summary`]'s accumulation ([`crate::task::outcome`]).
+
 use crate::algorithm::{self, gravity_from_kinematics, jacobian_from_kinematics, joint_placements};
 use crate::error::{Error, Result};
-use crate::math::{Mat3, Vec3, Wrench};
+use crate::math::{Vec3, Wrench};
 use crate::model::{Data, Model};
-use nalgebra::Vector6;
+use crate::spatial::rotation::{angle_between, orientation_error};
+use crate::task::ik::{SolveInfo, SolveScratch};
+use crate::task::outcome::summary::Summary;
+use crate::task::timing::{PathState, Schedule};
 use std::ops::ControlFlow;
 
-/// How joint rates are integrated along the path (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Integrator {
-    /// Open-loop explicit Euler, the report's method.
-    Euler,
-    /// Resolved rate with feedback on the position and orientation error.
-    ClosedLoop {
-        /// Position feedback gain `kp`, 1/s.
-        position_gain: f64,
-        /// Orientation feedback gain `ko`, 1/s.
-        orientation_gain: f64,
-    },
-    /// Open-loop classical fourth-order Runge-Kutta.
-    Rk4,
-}
+pub mod spike;
+mod stencil;
+mod task;
 
-impl Integrator {
-    /// The name scenario files (`[solver] method`) and `summary.json` (`solver`) use.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Integrator::Euler => "euler",
-            Integrator::ClosedLoop { .. } => "closed-loop",
-            Integrator::Rk4 => "rk4",
-        }
-    }
-}
-
-/// Serialises as [`Integrator::name`]; the gains are the scenario's, reported beside it.
-impl serde::Serialize for Integrator {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> std::result::Result<S::Ok, S::Error> {
-        serializer.serialize_str(self.name())
-    }
-}
-
-/// Which torque model is used. Serialises as the name scenario files use (`dynamics = ...`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Dynamics {
-    /// `tau = g(q) - J^T F` (the report's).
-    QuasiStatic,
-    /// Full inverse dynamics along the trajectory.
-    Full,
-}
-
-impl Dynamics {
-    /// The name scenario files and `summary.json` use: `"quasi-static"` or `"full"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Dynamics::QuasiStatic => "quasi-static",
-            Dynamics::Full => "full",
-        }
-    }
-}
-
-/// The pen's contact with the wall.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact {
-    /// Force with which the pen presses into the wall, N (0: drawing in the air).
-    pub force: f64,
-    /// Coulomb friction coefficient between pen and wall (0: frictionless).
-    pub friction: f64,
-}
-
-/// A complete drawing task, ready to simulate.
-#[derive(Debug, Clone)]
-pub struct Task {
-    /// The robot.
-    pub model: Model,
-    /// Joint positions at the start, rad or m.
-    pub start: Vec<f64>,
-    /// The wall.
-    pub wall: Wall,
-    /// The drawing, wall coordinates.
-    pub path: Path,
-    /// Its timing.
-    pub schedule: Schedule,
-    /// Pen-wall contact.
-    pub contact: Contact,
-    /// How joint rates are integrated.
-    pub integrator: Integrator,
-    /// The damped least-squares settings.
-    pub solve: DampedSolve,
-    /// The null-space term for arms with more than six joints (`None`: minimum-norm rates).
-    pub null_space: Option<NullSpace>,
-    /// Torque model.
-    pub dynamics: Dynamics,
-    /// Distance from the ideal path beyond which the path counts as not followed, m.
-    pub tracking_tolerance: f64,
-}
-
-/// One sample of a run, handed to the callback of [`simulate`].
-#[derive(Debug, Clone)]
-pub struct Sample<'a> {
-    /// 0-based sample index.
-    pub index: usize,
-    /// Time, s.
-    pub time: f64,
-    /// 1-based segment the sample ends (the start counts as segment 1).
-    pub segment: usize,
-    /// 1-based stroke of that segment (a pen-up move counts to the stroke it leads to).
-    pub stroke: usize,
-    /// Whether the pen touches the wall (the segment the sample ends is drawn, not a
-    /// pen-up move); the wrench is zero otherwise.
-    pub pen_down: bool,
-    /// Joint positions, rad or m.
-    pub q: &'a [f64],
-    /// Joint rates, rad/s or m/s: quasi-static, the rate of the step leaving this sample
-    /// (`q_{k+1} = q_k + dt qd_k`); full dynamics, the three-point derivative at this
-    /// sample that the torques use (see the module docs).
-    pub qd: &'a [f64],
-    /// Joint accelerations: quasi-static `(qd_k - qd_{k-1}) / dt`; full dynamics the
-    /// three-point second derivative at this sample.
-    pub qdd: &'a [f64],
-    /// TCP position, base frame, m.
-    pub tcp: Vec3,
-    /// Ideal position on the path, base frame, m.
-    pub ideal: Vec3,
-    /// `|tcp - ideal|`, m.
-    pub tracking_error: f64,
-    /// Rotation angle between the TCP orientation and the start orientation, rad.
-    pub orientation_error: f64,
-    /// The wall's wrench on the pen, base frame, N and N m.
-    pub wrench: Wrench,
-    /// Total joint torque, N m.
-    pub tau: &'a [f64],
-    /// Gravity part `g(q)`.
-    pub tau_gravity: &'a [f64],
-    /// Contact part `-J^T F`.
-    pub tau_contact: &'a [f64],
-    /// Inertial + Coriolis part.
-    pub tau_inertial: &'a [f64],
-    /// `sqrt(det(J J^T))`.
-    pub manipulability: f64,
-    /// Smallest singular value of `J`.
-    pub sigma_min: f64,
-    /// Rank of `J` (singular values above the solver's cutoff).
-    pub rank: usize,
-}
+use stencil::{three_point_weights, Stencil};
+pub use task::{Contact, Dynamics, Integrator, Sample, Task};
 
 /// Where one sample lies in the schedule: the segment it ends and the step that leaves it.
 #[derive(Debug, Clone, Copy)]
@@ -258,21 +127,6 @@ fn nodes(schedule: &Schedule) -> impl Iterator<Item = Node> + '_ {
     }))
 }
 
-fn rotation_angle(a: &Mat3, b: &Mat3) -> f64 {
-    // atan2 of the skew part's size over the symmetric part: `acos` of the trace alone
-    // loses the small angles, about 3e-8 rad of noise floor near the identity.
-    let r = a.transpose() * b;
-    let sin = 0.5
-        * Vec3::new(
-            r[(2, 1)] - r[(1, 2)],
-            r[(0, 2)] - r[(2, 0)],
-            r[(1, 0)] - r[(0, 1)],
-        )
-        .norm();
-    let cos = 0.5 * (r.trace() - 1.0);
-    sin.atan2(cos)
-}
-
 struct Scratch {
     probe: Data,
     solve: SolveScratch,
@@ -300,7 +154,7 @@ struct Pending {
     ideal: Vec3,
     tracking_error: f64,
     orientation_error: f64,
-    info: super::ik::SolveInfo,
+    info: SolveInfo,
     pen_down: bool,
     leaves_down: bool,
     /// The path's velocity jumps here (a segment end of per-segment timing).
@@ -336,7 +190,7 @@ impl Pending {
             ideal: Vec3::zeros(),
             tracking_error: 0.0,
             orientation_error: 0.0,
-            info: super::ik::SolveInfo {
+            info: SolveInfo {
                 sigma_min: 0.0,
                 rank: 0,
                 manipulability: 0.0,
@@ -350,37 +204,6 @@ impl Pending {
     }
 }
 
-/// Which samples give the joint rate and acceleration of a sample (see the module docs).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Stencil {
-    /// The only sample: its step rate, no acceleration.
-    Single,
-    /// One of two samples: their difference quotient, no acceleration.
-    Pair,
-    /// The first of three (one-sided).
-    Forward,
-    /// The middle of three.
-    Central,
-    /// The last of three (one-sided).
-    Backward,
-}
-
-/// Weights of the first and second derivative at `offsets[at]` (= 0) of the quadratic
-/// through three samples at times `offsets` (relative to the sample): the non-uniform
-/// three-point formulas, exact for quadratics.
-fn three_point_weights(offsets: [f64; 3], at: usize) -> ([f64; 3], [f64; 3]) {
-    let x = offsets[at];
-    let mut first = [0.0; 3];
-    let mut second = [0.0; 3];
-    for m in 0..3 {
-        let (a, b) = (offsets[(m + 1) % 3], offsets[(m + 2) % 3]);
-        let denominator = (offsets[m] - a) * (offsets[m] - b);
-        first[m] = (2.0 * x - a - b) / denominator;
-        second[m] = 2.0 / denominator;
-    }
-    (first, second)
-}
-
 /// What the run adds up across samples, beside the summary.
 struct Bookkeeping {
     first_tcp: Option<Vec3>,
@@ -389,75 +212,6 @@ struct Bookkeeping {
     stroke_start_tcp: Option<Vec3>,
     closure_error: f64,
     last_index: usize,
-}
-
-impl Task {
-    fn state(&self, segment: usize, local: f64) -> PathState {
-        self.schedule.state(&self.path, segment, local)
-    }
-
-    fn xd_open_loop(&self, state: &PathState) -> Vector6<f64> {
-        let v = self.wall.direction_to_base(state.velocity) + self.wall.normal * state.height_velocity;
-        Vector6::new(v.x, v.y, v.z, 0.0, 0.0, 0.0)
-    }
-
-    /// The ideal pen position of `state` in the base frame: on the wall, or above it by the
-    /// state's height during pen-up moves.
-    fn ideal_position(&self, state: &PathState) -> Vec3 {
-        self.wall.to_base(state.position) + self.wall.normal * state.height
-    }
-
-    /// The wall's wrench on the pen when travelling with `velocity` (base frame, m/s).
-    pub fn contact_wrench(&self, velocity: &Vec3) -> Wrench {
-        let mut f = self.wall.normal * self.contact.force;
-        if let Some(direction) = velocity.try_normalize(1e-15) {
-            f -= direction * (self.contact.friction * self.contact.force);
-        }
-        [f.x, f.y, f.z, 0.0, 0.0, 0.0]
-    }
-
-    /// The null-space term in force: set and with spare joints to use it.
-    fn active_null_space(&self) -> Option<&NullSpace> {
-        self.null_space.as_ref().filter(|_| self.model.dof() > 6)
-    }
-
-    /// Joint rates for the TCP rates `xd` with the Jacobian in `data` (see the module
-    /// docs); `null_motion` is scratch of one value a joint.
-    fn rate(
-        &self,
-        data: &Data,
-        scratch: &mut SolveScratch,
-        q: &[f64],
-        xd: &Vector6<f64>,
-        null_motion: &mut [f64],
-        out: &mut [f64],
-    ) -> super::ik::SolveInfo {
-        match self.active_null_space() {
-            None => self.solve.solve(&data.jacobian, xd, out, scratch),
-            Some(null_space) => {
-                null_space.motion(&self.model, &self.start, q, null_motion);
-                self.solve
-                    .solve_with_null_space(&data.jacobian, xd, null_motion, out, scratch)
-            }
-        }
-    }
-
-    /// Rates of the open-loop ODE at `q`, time `local` of `segment`, using `data` as scratch.
-    #[allow(clippy::too_many_arguments)]
-    fn open_loop_rate(
-        &self,
-        data: &mut Data,
-        scratch: &mut SolveScratch,
-        q: &[f64],
-        segment: usize,
-        local: f64,
-        null_motion: &mut [f64],
-        out: &mut [f64],
-    ) {
-        let state = self.state(segment, local);
-        algorithm::jacobian(&self.model, data, q);
-        self.rate(data, scratch, q, &self.xd_open_loop(&state), null_motion, out);
-    }
 }
 
 /// Simulates `task`, handing every sample to `sink` as soon as it is complete (one sample
@@ -475,7 +229,7 @@ where
     let model = &task.model;
     let n = model.dof();
     model.check_dimension("start", &task.start)?;
-    super::reach::check_reach(model, &task.wall, &task.path)?;
+    crate::task::wall::reach::check_reach(model, &task.wall, &task.path)?;
     let mut s = Scratch {
         probe: Data::new(model),
         solve: SolveScratch::new(n),
@@ -507,7 +261,7 @@ where
         last_index: task.schedule.sample_count() - 1,
     };
     let last_index = book.last_index;
-    let mut spikes = super::spike::SpikeDetector::new(task);
+    let mut spikes = spike::SpikeDetector::new(task);
     let mut stopped = false;
     for (index, node) in nodes(&task.schedule).enumerate() {
         if q.iter().any(|x| !x.is_finite()) {
@@ -583,7 +337,7 @@ where
         );
         p.tcp = tcp.translation;
         p.tracking_error = (tcp.translation - p.ideal).norm();
-        p.orientation_error = rotation_angle(&tcp.rotation, &target_rotation);
+        p.orientation_error = angle_between(&tcp.rotation, &target_rotation);
         // Step to the next sample.
         let dt = node.leave_dt;
         if task.integrator == Integrator::Rk4 {
@@ -671,7 +425,7 @@ where
     let last = task.path.segments.len() - 1;
     let end = task.wall.to_base(task.path.segments[last].end());
     summary.end_error = (book.last_tcp - end).norm();
-    finish(task, &mut summary);
+    summary.finish(task);
     spikes.finish(task, &mut summary.warnings);
     Ok(summary)
 }
@@ -781,7 +535,7 @@ fn complete<F>(
     task: &Task,
     summary: &mut Summary,
     book: &mut Bookkeeping,
-    spikes: &mut super::spike::SpikeDetector,
+    spikes: &mut spike::SpikeDetector,
     closed_strokes: &[bool],
     p: &Pending,
     sample: &Sample,
@@ -790,7 +544,7 @@ fn complete<F>(
 where
     F: FnMut(&Sample) -> ControlFlow<()>,
 {
-    record(task, summary, sample, &p.data);
+    summary.add_sample(task, sample, &p.data);
     spikes.add(
         task,
         sample,
@@ -817,246 +571,10 @@ where
     sink(sample).is_break()
 }
 
-/// Adds one sample to the summary; `data` holds the sample's joint frames.
-fn record(task: &Task, summary: &mut Summary, sample: &Sample, data: &Data) {
-    let model = &task.model;
-    let when = When {
-        time: sample.time,
-        segment: sample.segment,
-        stroke: sample.stroke,
-    };
-    summary.stroke_now = when.stroke;
-    record_verdict(task, summary, sample, data, when);
-    summary.samples += 1;
-    summary.torque.add(sample.tau);
-    summary.gravity.add(sample.tau_gravity);
-    summary.contact.add(sample.tau_contact);
-    summary.inertial.add(sample.tau_inertial);
-    summary.position.add(sample.q);
-    summary.velocity.add(sample.qd);
-    if sample.tracking_error > summary.max_tracking_error {
-        summary.max_tracking_error = sample.tracking_error;
-        summary.max_tracking_error_time = sample.time;
-    }
-    if sample.pen_down {
-        summary.max_wall_distance = summary
-            .max_wall_distance
-            .max(task.wall.distance(&sample.tcp).abs());
-    }
-    summary.max_orientation_error = summary.max_orientation_error.max(sample.orientation_error);
-    if sample.sigma_min < summary.min_singular_value {
-        summary.min_singular_value = sample.sigma_min;
-        summary.min_singular_value_time = sample.time;
-    }
-    if sample.sigma_min < task.solve.singular_threshold {
-        summary.singular_samples += 1;
-    }
-    summary.min_rank = summary.min_rank.min(sample.rank);
-    summary.min_manipulability = summary.min_manipulability.min(sample.manipulability);
-    let (t, seg) = (sample.time, sample.segment);
-    for (i, joint) in model.joints().iter().enumerate() {
-        if let Some([lo, hi]) = joint.limits {
-            let q = sample.q[i];
-            if q < lo || q > hi {
-                summary.record(
-                    ViolationKind::PositionLimit,
-                    i + 1,
-                    t,
-                    seg,
-                    q,
-                    if q < lo { lo } else { hi },
-                );
-            }
-        }
-        if let Some(limit) = joint.max_velocity {
-            if sample.qd[i].abs() > limit {
-                summary.record(ViolationKind::VelocityLimit, i + 1, t, seg, sample.qd[i], limit);
-            }
-        }
-        if let Some(limit) = joint.max_torque {
-            if sample.tau[i].abs() > limit {
-                summary.record(ViolationKind::RatedTorque, i + 1, t, seg, sample.tau[i], limit);
-            }
-        }
-    }
-    if sample.tracking_error > task.tracking_tolerance {
-        summary.record(
-            ViolationKind::Tracking,
-            0,
-            t,
-            seg,
-            sample.tracking_error,
-            task.tracking_tolerance,
-        );
-    }
-}
-
-/// The verdict's running parts: torque peaks, force headroom, link clearance, reach.
-fn record_verdict(task: &Task, summary: &mut Summary, sample: &Sample, data: &Data, when: When) {
-    for (peak, &tau) in summary.torque_peaks.iter_mut().zip(sample.tau) {
-        if tau.abs() > peak.value.abs() || summary.samples == 0 {
-            *peak = Peak { value: tau, at: when };
-        }
-    }
-    for (i, peak) in summary.peaks_without_inertia.iter_mut().enumerate() {
-        *peak = peak.max((sample.tau[i] - sample.tau_inertial[i]).abs());
-    }
-    // tau = (tau - contact) + f * (contact / f): exact in f, see `verdict`'s module docs.
-    let force = task.contact.force;
-    if force > 0.0 {
-        let ratings = task.model.joints().iter().map(|j| j.max_torque);
-        for (i, (interval, rated)) in summary.headroom.iter_mut().zip(ratings).enumerate() {
-            if let (Some(interval), Some(rated)) = (interval, rated) {
-                let per_newton = sample.tau_contact[i] / force;
-                interval.add(sample.tau[i] - sample.tau_contact[i], per_newton, rated, when);
-            }
-        }
-    }
-    if let Some((link, distance)) =
-        super::clearance::closest_link(&task.model, &data.base_from_joint, &task.wall)
-    {
-        if summary.link_clearance.is_none_or(|c| distance < c.distance) {
-            summary.link_clearance = Some(LinkClearance {
-                link,
-                distance,
-                at: when,
-            });
-        }
-        if distance < 0.0 {
-            summary.record(
-                ViolationKind::WallCrossing,
-                link,
-                when.time,
-                when.segment,
-                distance,
-                0.0,
-            );
-        }
-    }
-    // Off the path because the arm cannot get there: singular with the lost direction mostly
-    // a pen translation (stretched out). A wrist singularity, which leaves the pen free to
-    // move, does not count.
-    if sample.tracking_error > task.tracking_tolerance
-        && sample.sigma_min < task.solve.singular_threshold
-        && deficient_direction_linear_share(data) > 0.5
-    {
-        summary.record(
-            ViolationKind::Reach,
-            0,
-            when.time,
-            when.segment,
-            sample.tracking_error,
-            task.tracking_tolerance,
-        );
-    }
-}
-
-/// How much of the direction the TCP moves worst in (the least singular direction of `J`, a
-/// unit `[v; w]`) is a translation of the pen: near 1 for an arm stretched to its reach, small
-/// for a wrist singularity, which leaves the pen free to move.
-fn deficient_direction_linear_share(data: &Data) -> f64 {
-    let j = &data.jacobian;
-    let gram = nalgebra::Matrix6::from_iterator((j * j.transpose()).iter().copied());
-    let eigen = nalgebra::SymmetricEigen::new(gram);
-    let k = eigen.eigenvalues.imin();
-    eigen.eigenvectors.column(k).fixed_rows::<3>(0).norm()
-}
-
-fn finish(task: &Task, summary: &mut Summary) {
-    summary.force = task.contact.force;
-    if task.contact.force <= 0.0 {
-        summary.headroom.iter_mut().for_each(|h| *h = None);
-    }
-    let threshold = task.solve.singular_threshold;
-    if summary.singular_samples > 0 {
-        summary.warnings.push(Warning::Singular {
-            sigma_min: summary.min_singular_value,
-            threshold,
-            rank: summary.min_rank,
-            full_rank: task.model.dof().min(6),
-            samples: summary.singular_samples,
-            total_samples: summary.samples,
-            first_time: summary.min_singular_value_time,
-        });
-    }
-    if task.dynamics == Dynamics::Full {
-        if let Some(first) = task.schedule.segments.first() {
-            let jumps = task.schedule.segments.len() > 1 || first.progress(0.0).1 > 0.0;
-            let constant = (first.progress(0.0).1 - first.progress(first.duration).1).abs() < 1e-15
-                && first.progress(0.0).1 > 0.0;
-            if jumps && constant {
-                summary.warnings.push(Warning::AccelerationSpike);
-            }
-        }
-    }
-    for v in &summary.violations {
-        summary.warnings.push(Warning::Violation(v.clone()));
-    }
-    if summary.closed_path && summary.closure_error > task.tracking_tolerance {
-        summary.warnings.push(Warning::OpenShape {
-            gap: summary.closure_error,
-        });
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::task::scenario::Scenario;
-
-    /// The angle between two orientations, against the angle that made them: tiny angles
-    /// (where `acos` of the trace has a 3e-8 rad floor), a generic one and a half turn.
-    #[test]
-    fn rotation_angle_is_exact_from_tiny_angles_to_a_half_turn() {
-        let base = nalgebra::Rotation3::from_euler_angles(0.3, -0.7, 1.1).into_inner();
-        let axis = nalgebra::Unit::new_normalize(Vec3::new(1.0, -2.0, 0.5));
-        for angle in [1e-12, 1e-9, 3e-8, 1e-4, 0.7, 2.5, std::f64::consts::PI] {
-            let turned = base * nalgebra::Rotation3::from_axis_angle(&axis, angle).into_inner();
-            let found = rotation_angle(&base, &turned);
-            assert!((found - angle).abs() <= 1e-15 + 1e-12 * angle, "{angle}: {found}");
-        }
-    }
-
-    /// The three-point weights differentiate any quadratic exactly at each of its three
-    /// (unequally spaced) nodes, to round-off; for a cubic the first derivative at the middle
-    /// node is off by `q''' a b / 6`, the second-order error the module docs state.
-    #[test]
-    fn three_point_weights_are_exact_for_quadratics_and_second_order_for_cubics() {
-        let (a, b) = (0.013, 0.007);
-        let quadratic = |t: f64| 0.3 - 1.7 * t + 2.9 * t * t;
-        for (offsets, at) in [([0.0, a, a + b], 0), ([-a, 0.0, b], 1), ([-(a + b), -b, 0.0], 2)] {
-            let (first, second) = three_point_weights(offsets, at);
-            let d1: f64 = (0..3).map(|m| first[m] * quadratic(offsets[m])).sum();
-            let d2: f64 = (0..3).map(|m| second[m] * quadratic(offsets[m])).sum();
-            assert!((d1 + 1.7).abs() < 1e-12, "{at}: {d1}");
-            assert!((d2 - 5.8).abs() < 1e-9, "{at}: {d2}");
-        }
-        // The quadratic through t^3 at (-a, 0, b) has slope a b at 0: error q''' a b / 6.
-        let nodes = [-a, 0.0, b];
-        let (first, _) = three_point_weights(nodes, 1);
-        let d1: f64 = (0..3).map(|m| first[m] * nodes[m].powi(3)).sum();
-        assert!((d1 - a * b).abs() < 1e-15, "{d1}");
-    }
-
-    #[test]
-    fn solver_and_dynamics_serialise_as_the_scenario_files_spell_them() {
-        let closed = Integrator::ClosedLoop {
-            position_gain: 5.0,
-            orientation_gain: 5.0,
-        };
-        for (integrator, name) in [
-            (Integrator::Euler, "euler"),
-            (closed, "closed-loop"),
-            (Integrator::Rk4, "rk4"),
-        ] {
-            assert_eq!(serde_json::to_value(integrator).unwrap(), name);
-            assert_eq!(integrator.name(), name);
-        }
-        for (dynamics, name) in [(Dynamics::QuasiStatic, "quasi-static"), (Dynamics::Full, "full")] {
-            assert_eq!(serde_json::to_value(dynamics).unwrap(), name);
-            assert_eq!(dynamics.name(), name);
-        }
-    }
 
     fn run(integrator: Integrator) -> Summary {
         let mut scenario = Scenario::report();

@@ -80,20 +80,20 @@
 //! if it is not on the first stroke's start the drawing begins with a pen-up move from
 //! there, the first stroke then chosen freely.
 
-use super::drawing::{Path, PenUpMoves, Point2, Segment, Shape, CONNECT_TOLERANCE, DEFAULT_CLEARANCE};
-use super::ik::{self, DampedSolve, IkTarget};
-use super::order::{Order, PenStart};
-use super::redundancy::NullSpace;
-use super::report_replica::{report_arch, report_start};
-use super::simulate::{Contact, Dynamics, Integrator, Task};
-use super::timing::{Schedule, Timing, TravelTiming};
-use super::Wall;
 use crate::algorithm;
 use crate::catalog;
 use crate::error::{Error, Result, ScenarioError};
 use crate::limits;
 use crate::math::Vec3;
 use crate::model::{Data, JointKind, Model};
+use crate::task::drawing::{Path, PenUpMoves, Point2, Segment, Shape, CONNECT_TOLERANCE, DEFAULT_CLEARANCE};
+use crate::task::ik::{self, DampedSolve, IkTarget};
+use crate::task::order::{Order, PenStart};
+use crate::task::redundancy::NullSpace;
+use crate::task::report_replica::{report_arch, report_start};
+use crate::task::simulate::{Contact, Dynamics, Integrator, Task};
+use crate::task::timing::{Schedule, Timing, TravelTiming};
+use crate::task::Wall;
 use serde::Deserialize;
 use std::path::Path as FsPath;
 
@@ -406,7 +406,7 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
     let strokes = drawing_strokes(&file.drawing, base)?;
     let (start, wall, pen_start) = start_and_wall(&model, &file.start, &file.wall, &strokes, &mut notes)?;
     let path = drawing_path(&file.drawing, strokes, pen_start)?;
-    super::reach::check_reach(&model, &wall, &path)?;
+    crate::task::wall::reach::check_reach(&model, &wall, &path)?;
     let schedule = timing(&file.timing, &path)?;
     let contact = contact(&file.contact)?;
     let (solve, integrator, tracking_tolerance) = solver(&file.solver, &schedule)?;
@@ -642,7 +642,7 @@ fn start_and_wall(
         let wall = Wall::new(Vec3::from(point), normal, up)?;
         wall_faces_base(model, &wall, true)?;
         // Before the inverse kinematics, whose failure would say less.
-        super::reach::check_reach_of_strokes(model, &wall, strokes)?;
+        crate::task::wall::reach::check_reach_of_strokes(model, &wall, strokes)?;
         let q = start_on_wall(model, start, &wall, first_point, notes)?;
         Ok((q, wall, PenStart::FirstStroke))
     } else {
@@ -674,7 +674,7 @@ fn start_and_wall(
 /// went through the start pen tip).
 fn wall_faces_base(model: &Model, wall: &Wall, point_given: bool) -> Result<()> {
     let base = wall.distance(&Vec3::zeros());
-    let radius = super::clearance::link_radius(model, 0);
+    let radius = crate::task::wall::clearance::link_radius(model, 0);
     let through = if point_given {
         "wall.point"
     } else {
@@ -1030,7 +1030,7 @@ fn null_space(s: &SolverFile, model: &Model, schedule: &Schedule) -> Result<Opti
 
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::task::*;
 
     fn parse(text: &str) -> Result<Scenario> {
         Scenario::from_str(text, "test.toml", FsPath::new("."), "test")

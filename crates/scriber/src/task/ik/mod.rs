@@ -1,11 +1,12 @@
 //! Numeric inverse kinematics and the damped least-squares solve they share with the
 //! path-following integrators.
 
-use super::redundancy::NullSpace;
 use crate::algorithm;
 use crate::error::{Error, Result};
-use crate::math::{Jacobian, Mat3, Vec3};
+use crate::math::{Jacobian, Vec3};
 use crate::model::{Data, Model};
+pub use crate::spatial::rotation::orientation_error;
+use crate::task::redundancy::NullSpace;
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
 /// Settings of the damped least-squares solve of `J qd = xd`.
@@ -394,14 +395,9 @@ impl Cholesky6 {
     }
 }
 
-/// Orientation error `e` with `exp([e]x) R_current ~= R_target` for small errors (the vee of
-/// the skew part): `0.5 * sum_i current_i x target_i` over the columns, rad, base axes.
-pub fn orientation_error(current: &Mat3, target: &Mat3) -> Vec3 {
-    (0..3)
-        .map(|i| current.column(i).cross(&target.column(i)))
-        .fold(Vec3::zeros(), |a, b| a + b)
-        * 0.5
-}
+/// The seed of the perturbed starts: fixed, so a scenario's start pose is the same on every
+/// run and every platform.
+const IK_SEED: u64 = 0x9e37_79b9_7f4a_7c15;
 
 /// What the TCP must reach.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -454,7 +450,10 @@ pub fn solve_position_and_axis(model: &Model, target: &IkTarget, guess: &[f64]) 
         }
     }
     let perturbed = 32 - starts.len();
-    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    // The starts' sequence is PCG's 64-bit LCG (Knuth's MMIX constants), its top 53 bits a
+    // uniform number: kept as it is, since another generator would move every start pose IK
+    // solves (within its 1e-9 tolerance) and so every number of the runs that use one.
+    let mut seed: u64 = IK_SEED;
     for k in 0..perturbed {
         let amount = (k + 1) as f64 / perturbed as f64;
         let mut q = guess.to_vec();

@@ -41,9 +41,9 @@
 
 use std::collections::VecDeque;
 
-use super::simulate::{Dynamics, Sample, Task};
-use super::warning::{Singularity, SpikeCause, SpikeQuantity, Warning};
+use super::task::{Dynamics, Sample, Task};
 use crate::model::{Data, JointKind};
+use crate::task::outcome::warning::{Singularity, SpikeCause, SpikeQuantity, Warning};
 
 /// A sample spikes above this many times the typical level ...
 pub const FACTOR: f64 = 5.0;

@@ -61,14 +61,12 @@
 //! assert!((rect[0][0] - 0.25).abs() < 1e-9 && (rect[0][1] - 0.225).abs() < 1e-9);
 //! ```
 
-use super::drawing::Point2;
 use crate::error::{Error, Result};
+use crate::math::Point2;
+pub use crate::math::Polyline;
 use kurbo::ParamCurveExtrema;
 use std::path::Path;
 use usvg::tiny_skia_path::PathSegment;
-
-/// A stroke: a polyline the pen draws without lifting, wall coordinates `(right, up)`, m.
-pub type Polyline = Vec<Point2>;
 
 /// Default chord tolerance, m (0.1 mm).
 pub const DEFAULT_TOLERANCE: f64 = 1e-4;

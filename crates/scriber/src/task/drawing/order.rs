@@ -21,7 +21,7 @@
 //! for 3000 random strokes (`benches/order.rs`); the comparison with vpype is in
 //! `scripts/order-compare/`.
 
-use super::drawing::Point2;
+use crate::math::Point2;
 
 /// How strokes are ordered.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

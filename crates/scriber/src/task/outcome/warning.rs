@@ -5,7 +5,7 @@ use std::fmt;
 
 use serde::Serialize;
 
-use crate::task::summary::Violation;
+use super::summary::Violation;
 
 /// One warning of a run. `Display` gives the sentence printed after `warning:`.
 #[derive(Debug, Clone, PartialEq, Serialize)]

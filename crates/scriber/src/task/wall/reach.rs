@@ -10,11 +10,12 @@
 //! farther from the centre than the radius is out of reach by at least the difference; a
 //! point inside may still be unreachable (this test only proves the negative).
 
-use super::drawing::{Path, Point2, Segment};
 use super::Wall;
 use crate::error::{Error, Result};
+use crate::math::Point2;
 use crate::math::Vec3;
 use crate::model::{JointKind, Model};
+use crate::task::drawing::{Path, Segment};
 
 /// The sphere no pose of an arm can put its TCP out of.
 #[derive(Debug, Clone, Copy, PartialEq)]

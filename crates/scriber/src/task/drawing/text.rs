@@ -2,8 +2,8 @@
 //!
 //! [`text_strokes`] lays text out in the Hershey *Roman Simplex* font (`futural`), the classic
 //! single-stroke font of pen plotters: every glyph is a few polylines drawn with a pen, not
-//! outlines to fill. The font data is bundled (`src/task/fonts/futural.jhf`, with the notice
-//! that must accompany it in `src/task/fonts/LICENSE-Hershey.txt`).
+//! outlines to fill. The font data is bundled (`src/task/drawing/fonts/futural.jhf`, with the notice
+//! that must accompany it in `src/task/drawing/fonts/LICENSE-Hershey.txt`).
 //!
 //! ## Conventions
 //!
@@ -31,9 +31,9 @@
 //! assert!((high - low - 0.05).abs() < 1e-12 && ((high + low) / 2.0 - 0.4).abs() < 1e-12);
 //! ```
 
-use super::drawing::Point2;
-use super::svg::{Polyline, DEFAULT_TOLERANCE, MAX_POINTS};
+use super::svg::{DEFAULT_TOLERANCE, MAX_POINTS};
 use crate::error::{Error, Result};
+use crate::math::{Point2, Polyline};
 use std::sync::OnceLock;
 
 /// Distance between the baselines of two lines of text, in cap heights.

@@ -2,8 +2,8 @@
 
 use serde::Serialize;
 
+use super::warning::Warning;
 use crate::model::Model;
-use crate::task::warning::Warning;
 
 /// One kind of limit a sample can break. Serialises as its [`ViolationKind::key`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

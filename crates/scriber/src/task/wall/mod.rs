@@ -1,3 +1,12 @@
+//! The wall a drawing lives on, and what the arm must keep from it.
+//!
+//! - [`Wall`]: a plane with in-plane axes; drawings live in wall coordinates `(right, up)`, m.
+//! - [`clearance`]: the links' capsules against the wall plane.
+//! - [`reach`]: the cheap early test that a drawing is out of the arm's reach.
+
+pub mod clearance;
+pub mod reach;
+
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 

@@ -1,0 +1,517 @@
+//! Shapes of a drawing (line, polyline, arc, circle, rectangle, polygon, the report's arch,
+//! svg, text), in drawing coordinates, and their strokes of [`Segment`]s.
+
+use super::segment::{Segment, CONNECT_TOLERANCE};
+use super::svg::{svg_strokes, SvgOptions};
+use super::text::{text_strokes, TextOptions};
+use crate::error::{Error, Result};
+use crate::limits::{
+    self, show, MAX_COORDINATE_M, MAX_DRAWING_SIZE_M, MAX_POLYGON_SIDES, MAX_SEGMENTS, MAX_TEXT_CHARS,
+    MIN_DRAWING_SIZE_M,
+};
+use crate::math::Point2;
+use serde::Deserialize;
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::path::PathBuf;
+
+/// Points of shapes have exactly two numbers; the error names the key, which the tagged
+/// shape table would otherwise lose.
+mod key {
+    use super::Point2;
+    use crate::limits::exact::{exact, exact_list};
+    use serde::de::{Deserializer, Error};
+
+    fn named<T, E: Error>(key: &str, result: Result<T, E>) -> Result<T, E> {
+        result.map_err(|e| E::custom(format!("`{key}`: {e}")))
+    }
+    pub fn center<'de, D: Deserializer<'de>>(d: D) -> Result<Point2, D::Error> {
+        named("center", exact(d))
+    }
+    pub fn corner<'de, D: Deserializer<'de>>(d: D) -> Result<Point2, D::Error> {
+        named("corner", exact(d))
+    }
+    pub fn from<'de, D: Deserializer<'de>>(d: D) -> Result<Point2, D::Error> {
+        named("from", exact(d))
+    }
+    pub fn to<'de, D: Deserializer<'de>>(d: D) -> Result<Point2, D::Error> {
+        named("to", exact(d))
+    }
+    pub fn points<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Point2>, D::Error> {
+        named("points", exact_list(d))
+    }
+}
+
+fn zero2() -> Point2 {
+    [0.0, 0.0]
+}
+fn ninety() -> f64 {
+    90.0
+}
+fn chord_tolerance() -> f64 {
+    1e-4
+}
+
+/// One shape of a drawing, in drawing coordinates (m, before placement and scale).
+/// Angles are in degrees here, at the edge, and named so.
+///
+/// This is also the scenario file's `[[drawing.shapes]]` table: `shape = "circle"` etc.
+/// picks the variant, the other keys are its fields, and the defaults below apply to keys
+/// left out (unknown keys are an error).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(tag = "shape", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Shape {
+    /// A straight line.
+    Line {
+        /// Start, m.
+        #[serde(deserialize_with = "key::from")]
+        from: Point2,
+        /// End, m.
+        #[serde(deserialize_with = "key::to")]
+        to: Point2,
+    },
+    /// Straight lines through `points`, back to the first when `closed`.
+    Polyline {
+        /// Vertices, m.
+        #[serde(deserialize_with = "key::points")]
+        points: Vec<Point2>,
+        /// Whether to return to the first point (default false).
+        #[serde(default)]
+        closed: bool,
+    },
+    /// A circular arc from `start_deg` sweeping `sweep_deg` (positive counter-clockwise).
+    Arc {
+        /// Centre, m (default the origin).
+        #[serde(default = "zero2", deserialize_with = "key::center")]
+        center: Point2,
+        /// Radius, m.
+        radius: f64,
+        /// Start angle, degrees from `right` towards `up` (default 0).
+        #[serde(default)]
+        start_deg: f64,
+        /// Signed sweep, degrees.
+        sweep_deg: f64,
+    },
+    /// A full circle starting at `start_deg`.
+    Circle {
+        /// Centre, m (default the origin).
+        #[serde(default = "zero2", deserialize_with = "key::center")]
+        center: Point2,
+        /// Radius, m.
+        radius: f64,
+        /// Angle of the start point, degrees (default 90: the top).
+        #[serde(default = "ninety")]
+        start_deg: f64,
+        /// Trace clockwise instead of counter-clockwise (default false).
+        #[serde(default)]
+        clockwise: bool,
+    },
+    /// An axis-aligned rectangle from its lower-left `corner`, counter-clockwise.
+    Rectangle {
+        /// Lower-left corner, m (default the origin).
+        #[serde(default = "zero2", deserialize_with = "key::corner")]
+        corner: Point2,
+        /// Width along `right`, m.
+        width: f64,
+        /// Height along `up`, m.
+        height: f64,
+    },
+    /// A regular polygon inscribed in a circle, from the vertex at `start_deg`,
+    /// counter-clockwise.
+    Polygon {
+        /// Centre, m (default the origin).
+        #[serde(default = "zero2", deserialize_with = "key::center")]
+        center: Point2,
+        /// Circumradius, m.
+        radius: f64,
+        /// Number of sides (>= 3).
+        sides: usize,
+        /// Angle of the first vertex, degrees (default 90: the top).
+        #[serde(default = "ninety")]
+        start_deg: f64,
+    },
+    /// The report's arch: a semicircle of `radius` about `center` on a rectangle `2 radius`
+    /// wide and `height` tall below it, traced from the top: quarter arc to the left end,
+    /// down, right, up, quarter arc back to the top (five segments).
+    Arch {
+        /// Centre of the semicircle, m (default the origin).
+        #[serde(default = "zero2", deserialize_with = "key::center")]
+        center: Point2,
+        /// Radius, m.
+        radius: f64,
+        /// Height of the rectangle, m (default: the radius).
+        height: Option<f64>,
+    },
+    /// The drawn geometry of an SVG file, scaled uniformly to `width` or `height`, the
+    /// centre of its bounding box at `center`; every subpath is a stroke, fills are ignored.
+    Svg {
+        /// The SVG file (a scenario resolves it relative to the scenario's folder).
+        file: PathBuf,
+        /// Width of the drawing, m (give this or `height`).
+        width: Option<f64>,
+        /// Height of the drawing, m (give this or `width`).
+        height: Option<f64>,
+        /// Where the centre of the bounding box goes, m (default the origin).
+        #[serde(default = "zero2", deserialize_with = "key::center")]
+        center: Point2,
+        /// Chord tolerance for flattening curves, m (default 0.1 mm).
+        #[serde(default = "chord_tolerance")]
+        tolerance: f64,
+    },
+    /// Text in a single-stroke font; lines separated by `\n`.
+    Text {
+        /// The text.
+        text: String,
+        /// Cap height, m.
+        height: f64,
+        /// Where the centre of the text's bounding box goes, m (default the origin).
+        #[serde(default = "zero2", deserialize_with = "key::center")]
+        center: Point2,
+        /// Chord tolerance for flattening curved glyphs, m (default 0.1 mm).
+        #[serde(default = "chord_tolerance")]
+        tolerance: f64,
+    },
+}
+
+/// Strokes of polylines (the form SVG and text readers give) as line segments; points
+/// closer than the connect tolerance are merged.
+pub fn polyline_strokes(polylines: &[Vec<Point2>]) -> Vec<Vec<Segment>> {
+    polylines
+        .iter()
+        .map(|points| {
+            points
+                .windows(2)
+                .map(|w| Segment::Line {
+                    start: w[0],
+                    end: w[1],
+                })
+                .filter(|s| s.length() > CONNECT_TOLERANCE)
+                .collect::<Vec<_>>()
+        })
+        .filter(|stroke| !stroke.is_empty())
+        .collect()
+}
+
+pub(super) fn positive(field: String, value: f64, what: &str) -> Result<()> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidScenario {
+            field,
+            problem: format!("{what} must be a finite number > 0, got {}", show(value)),
+        })
+    }
+}
+
+/// An SVG's or a text's size: > 0 and at most [`MAX_DRAWING_SIZE_M`], checked before the
+/// reader flattens curves at a tolerance relative to it.
+fn size_at_most(field: String, value: f64, what: &str) -> Result<()> {
+    limits::check_positive(value, MAX_DRAWING_SIZE_M, " m")
+        .map(|_| ())
+        .map_err(|problem| Error::InvalidScenario {
+            field,
+            problem: format!("{what} {problem}"),
+        })
+}
+
+/// Angles of shapes (start angles, sweeps) are bounded by [`limits::MAX_ANGLE_DEG`].
+fn angle_deg(field: String, value: f64) -> Result<()> {
+    let high = limits::MAX_ANGLE_DEG;
+    limits::check_range(value, -high, high, " deg")
+        .map(|_| ())
+        .map_err(|problem| Error::InvalidScenario { field, problem })
+}
+
+impl Shape {
+    /// The shape's strokes, in drawing coordinates: one for every kind but `svg` and
+    /// `text`, which give one a subpath or pen stroke. `field` names the shape in errors.
+    ///
+    /// # Errors
+    /// As [`Shape::segments`]; for `svg` and `text`, what their readers report.
+    pub fn strokes(&self, field: &str) -> Result<Vec<Vec<Segment>>> {
+        match self {
+            Shape::Svg {
+                file,
+                width,
+                height,
+                center,
+                tolerance,
+            } => {
+                match (width, height) {
+                    (Some(_), Some(_)) => {
+                        return Err(Error::InvalidScenario {
+                            field: field.to_string(),
+                            problem: "give width or height, not both (the SVG is scaled uniformly)".into(),
+                        })
+                    }
+                    (None, None) => {
+                        return Err(Error::InvalidScenario {
+                            field: field.to_string(),
+                            problem: "needs width or height, m".into(),
+                        })
+                    }
+                    (Some(size), None) => size_at_most(format!("{field}.width"), *size, "the width")?,
+                    (None, Some(size)) => size_at_most(format!("{field}.height"), *size, "the height")?,
+                }
+                positive(format!("{field}.tolerance"), *tolerance, "the tolerance")?;
+                let options = SvgOptions {
+                    width: *width,
+                    height: *height,
+                    center: *center,
+                    tolerance: *tolerance,
+                };
+                let polylines = svg_strokes(file, &options).map_err(|e| {
+                    Error::in_named_file(
+                        format!("{field}.file"),
+                        format!("{:?}", file.display().to_string()),
+                        e,
+                    )
+                })?;
+                Ok(polyline_strokes(&polylines))
+            }
+            Shape::Text {
+                text,
+                height,
+                center,
+                tolerance,
+            } => {
+                size_at_most(format!("{field}.height"), *height, "the height")?;
+                positive(format!("{field}.tolerance"), *tolerance, "the tolerance")?;
+                let length = text.chars().count();
+                if length > MAX_TEXT_CHARS {
+                    return Err(Error::InvalidScenario {
+                        field: format!("{field}.text"),
+                        problem: format!(
+                            "has {length} characters, more than the limit of {MAX_TEXT_CHARS}: \"{}\"",
+                            limits::echo(text)
+                        ),
+                    });
+                }
+                let options = TextOptions {
+                    height: *height,
+                    center: *center,
+                    tolerance: *tolerance,
+                };
+                let polylines = text_strokes(text, &options).map_err(|e| Error::InvalidScenario {
+                    field: field.to_string(),
+                    problem: e.to_string(),
+                })?;
+                Ok(polyline_strokes(&polylines))
+            }
+            _ => Ok(vec![self.segments(field)?]),
+        }
+    }
+
+    /// The shape's segments, in drawing coordinates, as one sequence (several strokes of an
+    /// `svg` or `text` shape are concatenated). `field` names the shape in errors
+    /// (e.g. `drawing.shapes[2]`).
+    ///
+    /// # Errors
+    /// [`Error::InvalidScenario`] for a non-positive radius or size, fewer than 2 points,
+    /// fewer than 3 sides, or a non-finite number.
+    pub fn segments(&self, field: &str) -> Result<Vec<Segment>> {
+        let f = |name: &str| format!("{field}.{name}");
+        let line = |start: Point2, end: Point2| Segment::Line { start, end };
+        let segments = match self {
+            Shape::Line { from, to } => vec![line(*from, *to)],
+            Shape::Polyline { points, closed } => {
+                if points.len() < 2 || points.len() > MAX_SEGMENTS {
+                    return Err(Error::InvalidScenario {
+                        field: f("points"),
+                        problem: format!(
+                            "a polyline needs from 2 to the limit of {MAX_SEGMENTS} points, got {}",
+                            points.len()
+                        ),
+                    });
+                }
+                let mut segments: Vec<Segment> = points.windows(2).map(|w| line(w[0], w[1])).collect();
+                if *closed {
+                    segments.push(line(points[points.len() - 1], points[0]));
+                }
+                segments
+            }
+            Shape::Arc {
+                center,
+                radius,
+                start_deg,
+                sweep_deg,
+            } => {
+                positive(f("radius"), *radius, "the radius")?;
+                positive(f("sweep_deg"), sweep_deg.abs(), "the sweep's magnitude")?;
+                angle_deg(f("sweep_deg"), *sweep_deg)?;
+                angle_deg(f("start_deg"), *start_deg)?;
+                vec![Segment::Arc {
+                    center: *center,
+                    radius: *radius,
+                    start_angle: start_deg.to_radians(),
+                    sweep: sweep_deg.to_radians(),
+                }]
+            }
+            Shape::Circle {
+                center,
+                radius,
+                start_deg,
+                clockwise,
+            } => {
+                positive(f("radius"), *radius, "the radius")?;
+                angle_deg(f("start_deg"), *start_deg)?;
+                vec![Segment::Arc {
+                    center: *center,
+                    radius: *radius,
+                    start_angle: start_deg.to_radians(),
+                    sweep: if *clockwise { -2.0 * PI } else { 2.0 * PI },
+                }]
+            }
+            Shape::Rectangle {
+                corner,
+                width,
+                height,
+            } => {
+                positive(f("width"), *width, "the width")?;
+                positive(f("height"), *height, "the height")?;
+                let [x, y] = *corner;
+                let (w, h) = (*width, *height);
+                vec![
+                    line([x, y], [x + w, y]),
+                    line([x + w, y], [x + w, y + h]),
+                    line([x + w, y + h], [x, y + h]),
+                    line([x, y + h], [x, y]),
+                ]
+            }
+            Shape::Polygon {
+                center,
+                radius,
+                sides,
+                start_deg,
+            } => {
+                positive(f("radius"), *radius, "the radius")?;
+                if *sides < 3 || *sides > MAX_POLYGON_SIDES {
+                    return Err(Error::InvalidScenario {
+                        field: f("sides"),
+                        problem: format!(
+                            "a polygon needs from 3 to the limit of {MAX_POLYGON_SIDES} sides (draw a circle \
+                             for more), got {sides}"
+                        ),
+                    });
+                }
+                angle_deg(f("start_deg"), *start_deg)?;
+                let vertex = |k: usize| {
+                    let angle = start_deg.to_radians() + 2.0 * PI * k as f64 / *sides as f64;
+                    [center[0] + radius * angle.cos(), center[1] + radius * angle.sin()]
+                };
+                (0..*sides).map(|k| line(vertex(k), vertex(k + 1))).collect()
+            }
+            Shape::Arch {
+                center,
+                radius,
+                height,
+            } => {
+                positive(f("radius"), *radius, "the radius")?;
+                let height = height.unwrap_or(*radius);
+                positive(f("height"), height, "the height")?;
+                let [cx, cy] = *center;
+                let (r, h) = (*radius, height);
+                vec![
+                    Segment::Arc {
+                        center: *center,
+                        radius: r,
+                        start_angle: FRAC_PI_2,
+                        sweep: FRAC_PI_2,
+                    },
+                    line([cx - r, cy], [cx - r, cy - h]),
+                    line([cx - r, cy - h], [cx + r, cy - h]),
+                    line([cx + r, cy - h], [cx + r, cy]),
+                    Segment::Arc {
+                        center: *center,
+                        radius: r,
+                        start_angle: 0.0,
+                        sweep: FRAC_PI_2,
+                    },
+                ]
+            }
+            Shape::Svg { .. } | Shape::Text { .. } => self.strokes(field)?.concat(),
+        };
+        for (k, segment) in segments.iter().enumerate() {
+            let numbers: Vec<f64> = match *segment {
+                Segment::Line { start, end } => vec![start[0], start[1], end[0], end[1]],
+                Segment::Arc {
+                    center,
+                    radius,
+                    start_angle,
+                    sweep,
+                } => vec![center[0], center[1], radius, start_angle, sweep],
+                Segment::PenUp { start, end } => start.iter().chain(&end).copied().collect(),
+            };
+            if numbers.iter().any(|x| !x.is_finite()) {
+                return Err(Error::InvalidScenario {
+                    field: field.to_string(),
+                    problem: format!("segment {} has a non-finite coordinate", k + 1),
+                });
+            }
+        }
+        Ok(segments)
+    }
+}
+
+/// The bounding box `[min_x, min_y, max_x, max_y]` of a segment's wall-plane trace (an
+/// arc's includes the axis extremes its sweep passes).
+fn segment_box(segment: &Segment) -> [f64; 4] {
+    let mut points = vec![segment.start(), segment.end()];
+    if let Segment::Arc {
+        center,
+        radius,
+        start_angle,
+        sweep,
+    } = *segment
+    {
+        let (low, high) = if sweep >= 0.0 {
+            (start_angle, start_angle + sweep)
+        } else {
+            (start_angle + sweep, start_angle)
+        };
+        // The extremes at multiples of 90 degrees within the sweep (at most 8 of them).
+        let first = (low / FRAC_PI_2).ceil();
+        let mut k = first;
+        while k * FRAC_PI_2 <= high && k - first < 8.0 {
+            let angle = k * FRAC_PI_2;
+            points.push([center[0] + radius * angle.cos(), center[1] + radius * angle.sin()]);
+            k += 1.0;
+        }
+    }
+    points.iter().fold(
+        [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY],
+        |[x0, y0, x1, y1], p| [x0.min(p[0]), y0.min(p[1]), x1.max(p[0]), y1.max(p[1])],
+    )
+}
+
+/// The placed drawing's size (largest side of its bounding box) must be within
+/// [`MIN_DRAWING_SIZE_M`] and [`MAX_DRAWING_SIZE_M`], and every point within
+/// [`MAX_COORDINATE_M`] of the wall's origin.
+pub(super) fn check_placed_size(strokes: &[Vec<Segment>], scale: f64) -> Result<()> {
+    let [x0, y0, x1, y1] = strokes.iter().flatten().map(segment_box).fold(
+        [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY],
+        |[a0, b0, a1, b1], [c0, d0, c1, d1]| [a0.min(c0), b0.min(d0), a1.max(c1), b1.max(d1)],
+    );
+    let size = (x1 - x0).max(y1 - y0);
+    let far = [x0, y0, x1, y1].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let problem = if !(MIN_DRAWING_SIZE_M..=MAX_DRAWING_SIZE_M).contains(&size) {
+        format!(
+            "the placed drawing is {} m across (with drawing.scale = {}), outside the bounds of {} m to {} m",
+            show(size),
+            show(scale),
+            show(MIN_DRAWING_SIZE_M),
+            show(MAX_DRAWING_SIZE_M)
+        )
+    } else if !(..=MAX_COORDINATE_M).contains(&far) {
+        format!(
+            "the placed drawing reaches {} m from the wall's origin, beyond the limit of {} m",
+            show(far),
+            show(MAX_COORDINATE_M)
+        )
+    } else {
+        return Ok(());
+    };
+    Err(Error::InvalidScenario {
+        field: "drawing".into(),
+        problem,
+    })
+}
