@@ -90,7 +90,7 @@ fn print_summary(scenario: &Scenario, summary: &Summary) {
             summary.file_order_travel * 1e3
         );
     }
-    for w in &summary.warnings {
+    for w in &summary.all_warnings() {
         eprintln!("warning: {w}");
     }
 }
@@ -206,7 +206,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
     if args.json {
         let mut out = std::io::stdout().lock();
         writeln!(out, "{text}")?;
-        for w in &summary.warnings {
+        for w in &summary.all_warnings() {
             eprintln!("warning: {w}");
         }
     } else if !args.quiet {
@@ -223,7 +223,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
             if args.no_report { "" } else { ", report.html" }
         );
     } else {
-        for w in &summary.warnings {
+        for w in &summary.all_warnings() {
             eprintln!("warning: {w}");
         }
     }

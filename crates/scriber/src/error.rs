@@ -171,7 +171,7 @@ pub enum ReadFailure {
     #[error("it is {0}, not a regular file")]
     NotRegularFile(&'static str),
     /// Larger than the bound for its kind of file.
-    #[error("the file is larger than the limit for {what}s, {limit}", limit = crate::io::describe_size(*.limit_bytes))]
+    #[error("the file is larger than the limit for {what}s, {limit}", limit = describe_size(*.limit_bytes))]
     TooLarge {
         /// The kind of file, as in [`ReadError::what`].
         what: String,
@@ -419,5 +419,25 @@ impl IkError {
             "{who} there: the limits blocked it (the point may be reachable only outside them), \
              or the point is out of reach"
         )
+    }
+}
+
+/// A file size as a person reads it: `16 MiB (16777216 bytes)`, or `1000 bytes`.
+pub(crate) fn describe_size(bytes: u64) -> String {
+    if bytes >= 1 << 20 && bytes % (1 << 20) == 0 {
+        format!("{} MiB ({bytes} bytes)", bytes >> 20)
+    } else {
+        format!("{bytes} bytes")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_read_as_mebibytes() {
+        assert_eq!(describe_size(16 << 20), "16 MiB (16777216 bytes)");
+        assert_eq!(describe_size(1000), "1000 bytes");
     }
 }

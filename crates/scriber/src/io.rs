@@ -86,15 +86,6 @@ pub fn read_text_file(path: &Path, what: &str, max_bytes: u64) -> Result<String>
     })
 }
 
-/// `16 MiB (16777216 bytes)`.
-pub(crate) fn describe_size(bytes: u64) -> String {
-    if bytes >= 1 << 20 && bytes % (1 << 20) == 0 {
-        format!("{} MiB ({bytes} bytes)", bytes >> 20)
-    } else {
-        format!("{bytes} bytes")
-    }
-}
-
 fn describe_file_type(kind: std::fs::FileType) -> &'static str {
     if kind.is_dir() {
         return "a directory";
@@ -142,11 +133,5 @@ mod tests {
             "{message}"
         );
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn sizes_read_as_mebibytes() {
-        assert_eq!(describe_size(16 << 20), "16 MiB (16777216 bytes)");
-        assert_eq!(describe_size(1000), "1000 bytes");
     }
 }

@@ -95,12 +95,8 @@ impl<'a> SummaryJson<'a> {
                 drawn_length_m: task.path.drawn_length(),
             },
             violations: summary.violations.iter().map(ViolationJson::new).collect(),
-            warnings: summary.warnings.iter().map(ToString::to_string).collect(),
-            warnings_typed: summary
-                .warnings
-                .iter()
-                .filter(|w| !matches!(w, Warning::Violation(_)))
-                .collect(),
+            warnings: summary.all_warnings().iter().map(ToString::to_string).collect(),
+            warnings_typed: summary.warnings.iter().collect(),
             notes: &scenario.notes,
             compute_seconds: seconds,
         }

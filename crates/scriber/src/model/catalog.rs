@@ -99,7 +99,7 @@ pub fn resolve_with(name: &str, tip: Option<&str>, base: &Path) -> Result<Model>
                 source_name,
                 message: format!(
                     "cannot read the robot file: the file is larger than the limit for robot files, {}",
-                    crate::io::describe_size(crate::io::MAX_ROBOT_FILE_BYTES)
+                    crate::error::describe_size(crate::io::MAX_ROBOT_FILE_BYTES)
                 ),
             });
         }

@@ -2,7 +2,7 @@
 //! link of 1e308 kg or a joint 1e300 m away is refused as the mistake it is, whichever
 //! reader (DH table, robot file, URDF) built the model.
 
-use super::Joint;
+use super::joint::Joint;
 use crate::error::{Error, Result};
 use crate::limits::{
     show, MAX_GRAVITY_M_S2, MAX_INERTIA_KG_M2, MAX_JOINT_SPEED, MAX_JOINT_VALUE, MAX_MASS_KG,

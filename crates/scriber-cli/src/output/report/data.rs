@@ -6,7 +6,6 @@
 use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{Dynamics, Integrator};
 use scriber::task::summary::{JointStats, Summary};
-use scriber::task::warning::Warning;
 use serde::Serialize;
 
 /// Everything the report page shows. Serialised to JSON and embedded in the page.
@@ -371,13 +370,8 @@ pub fn summary_table(scenario: &Scenario, summary: &Summary) -> SummaryTable {
             text: v.describe(),
         })
         .collect();
-    // The summary's warnings repeat every violation; the page lists each once.
-    let warnings = summary
-        .warnings
-        .iter()
-        .filter(|w| !matches!(w, Warning::Violation(_)))
-        .map(ToString::to_string)
-        .collect();
+    // Broken limits are listed above, from the violations; the warnings are the rest.
+    let warnings = summary.warnings.iter().map(ToString::to_string).collect();
     SummaryTable {
         samples: summary.samples,
         duration_s: summary.duration,

@@ -1,7 +1,12 @@
 //! Fitting the base placement, tool placement and a length scale that make one model's poses
 //! match another's: Gauss-Newton on the pose differences, each variant from a few starts.
 
-use super::*;
+use super::report::{Hint, HintKind, PoseDifference};
+use crate::algorithm::forward_kinematics;
+use crate::math::{Mat3, MatN, Vec3, VecN};
+use crate::model::{Data, JointKind, Model};
+use crate::spatial::rotation::{rotation_exp, rotation_log};
+use crate::spatial::Transform;
 
 /// The rotation nearest to `m` (Frobenius), by SVD.
 pub(super) fn nearest_rotation(m: &Mat3) -> Mat3 {
@@ -271,9 +276,9 @@ impl Fitter<'_> {
                     JointKind::Revolute => wrap_angle(best.extra),
                     JointKind::Prismatic => best.extra,
                 };
-                let (kind_name, message) = match variant {
+                let (kind, message) = match variant {
                     Variant::Offset(_) => (
-                        "joint_offset",
+                        HintKind::JointOffset,
                         format!(
                             "joint {}: B's zero is A's {value:.6} {unit}{}: with q_B = q_A + ({value:.6}) the residual falls to {:.3e} m, {:.3e} rad",
                             i + 1,
@@ -283,7 +288,7 @@ impl Fitter<'_> {
                         ),
                     ),
                     _ => (
-                        "flipped_axis",
+                        HintKind::FlippedAxis,
                         format!(
                             "joint {}: B's axis points the other way: with q_B = ({value:.6}) - q_A the residual falls to {:.3e} m, {:.3e} rad",
                             i + 1,
@@ -295,7 +300,7 @@ impl Fitter<'_> {
                 hints.push((
                     best.cost,
                     Hint {
-                        kind: kind_name,
+                        kind,
                         joint: Some(i + 1),
                         value,
                         residual: best.residual,
@@ -317,7 +322,7 @@ impl Fitter<'_> {
             hints.push((
                 scaled.cost,
                 Hint {
-                    kind: "length_scale",
+                    kind: HintKind::LengthScale,
                     joint: None,
                     value: s,
                     message: format!(
@@ -354,4 +359,53 @@ pub(super) fn apply(
         },
         extra + delta[12],
     )
+}
+
+/// `angle` in `(-pi, pi]`.
+pub(super) fn wrap_angle(angle: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    let wrapped = angle.rem_euclid(TAU);
+    if wrapped > PI {
+        wrapped - TAU
+    } else {
+        wrapped
+    }
+}
+
+/// ` (x deg)` for a revolute joint.
+fn degrees(kind: JointKind, value: f64) -> String {
+    match kind {
+        JointKind::Revolute => format!(" ({:.4} deg)", value.to_degrees()),
+        JointKind::Prismatic => String::new(),
+    }
+}
+
+/// `targets` against `base * poses * tool`, sample by sample.
+pub(super) fn difference(
+    qs: &[Vec<f64>],
+    targets: &[Transform],
+    poses: &[Transform],
+    base: &Transform,
+    tool: &Transform,
+) -> PoseDifference {
+    let (mut max_p, mut sum_p, mut max_r, mut sum_r, mut worst) = (0.0f64, 0.0, 0.0f64, 0.0, 0);
+    for (k, (target, pose)) in targets.iter().zip(poses).enumerate() {
+        let predicted = base.compose(pose).compose(tool);
+        let dp = (target.translation - predicted.translation).norm();
+        let dr = rotation_log(&(target.rotation * predicted.rotation.transpose())).norm();
+        if dp > max_p {
+            (max_p, worst) = (dp, k);
+        }
+        max_r = max_r.max(dr);
+        sum_p += dp * dp;
+        sum_r += dr * dr;
+    }
+    let count = targets.len() as f64;
+    PoseDifference {
+        max_position_m: max_p,
+        rms_position_m: (sum_p / count).sqrt(),
+        max_orientation_rad: max_r,
+        rms_orientation_rad: (sum_r / count).sqrt(),
+        worst_q: qs[worst].clone(),
+    }
 }

@@ -34,187 +34,19 @@
 
 use crate::algorithm::forward_kinematics;
 use crate::error::{Error, Result};
-use crate::math::{Mat3, MatN, Vec3, VecN};
 use crate::model::{Data, JointKind, Model};
-use crate::spatial::rotation::{rotation_exp, rotation_log};
 use crate::spatial::{Inertial, Transform};
-use nalgebra::Rotation3;
 use rand_core::RngCore;
 use rand_xoshiro::SplitMix64;
 
 mod fit;
-use fit::{Fitter, Variant};
-use serde::Serialize;
+mod report;
 
-/// How [`compare`] samples joint positions.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct CompareOptions {
-    /// Random joint positions to compare at (at least 2).
-    pub samples: usize,
-    /// Seed of the generator that draws them.
-    pub seed: u64,
-}
-
-impl Default for CompareOptions {
-    fn default() -> Self {
-        CompareOptions {
-            samples: 200,
-            seed: 1,
-        }
-    }
-}
-
-/// Everything [`compare`] found. Lengths in m, angles in rad, masses in kg, inertias in
-/// kg m^2; joints and bodies are numbered from 1.
-#[derive(Debug, Clone, Serialize)]
-pub struct Comparison {
-    /// Model A's name.
-    pub a: String,
-    /// Model B's name.
-    pub b: String,
-    /// Number of joints of both.
-    pub joints: usize,
-    /// Number of random joint positions compared.
-    pub samples: usize,
-    /// Seed of the generator that drew them.
-    pub seed: u64,
-    /// The range each joint was sampled in, `[lower, upper]` (rad or m).
-    pub sampled_ranges: Vec<[f64; 2]>,
-    /// `FK_A(q)` against `FK_B(q)`, frames as they are.
-    pub raw: PoseDifference,
-    /// The best fixed base and tool transforms, and what they leave.
-    pub alignment: Alignment,
-    /// What the remaining difference looks like, if anything.
-    pub hints: Vec<Hint>,
-    /// Masses and inertias.
-    pub inertials: InertialComparison,
-    /// Limits and ratings, joint by joint.
-    pub joint_ratings: Vec<JointRatings>,
-}
-
-/// One joint's limits and ratings in A and in B (`None` where a model gives none).
-#[derive(Debug, Clone, Serialize)]
-pub struct JointRatings {
-    /// The joint (from 1).
-    pub joint: usize,
-    /// A's position limits `[lower, upper]`, rad or m.
-    pub limits_a: Option<[f64; 2]>,
-    /// B's position limits.
-    pub limits_b: Option<[f64; 2]>,
-    /// A's velocity limit, rad/s or m/s.
-    pub max_velocity_a: Option<f64>,
-    /// B's velocity limit.
-    pub max_velocity_b: Option<f64>,
-    /// A's rated effort, N m or N.
-    pub max_effort_a: Option<f64>,
-    /// B's rated effort.
-    pub max_effort_b: Option<f64>,
-}
-
-/// TCP differences over the samples.
-#[derive(Debug, Clone, Serialize)]
-pub struct PoseDifference {
-    /// Largest distance between the TCP positions, m.
-    pub max_position_m: f64,
-    /// Root mean square of those distances, m.
-    pub rms_position_m: f64,
-    /// Largest angle between the TCP orientations (of the rotation taking one to the other),
-    /// rad.
-    pub max_orientation_rad: f64,
-    /// Root mean square of those angles, rad.
-    pub rms_orientation_rad: f64,
-    /// The joint positions of the largest position difference (rad or m).
-    pub worst_q: Vec<f64>,
-}
-
-/// A fixed placement: translation `xyz` (m), then rotation `Rz(yaw) Ry(pitch) Rx(roll)`
-/// (`rpy`, rad), as in robot files and URDF.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct Placement {
-    /// Translation, m.
-    pub xyz: [f64; 3],
-    /// Roll, pitch, yaw, rad.
-    pub rpy: [f64; 3],
-    /// The rotation's angle about its axis, rad.
-    pub angle_rad: f64,
-}
-
-impl Placement {
-    fn of(t: &Transform) -> Placement {
-        let r = Rotation3::from_matrix_unchecked(t.rotation);
-        let (roll, pitch, yaw) = r.euler_angles();
-        Placement {
-            xyz: t.translation.into(),
-            rpy: [roll, pitch, yaw],
-            angle_rad: rotation_log(&t.rotation).norm(),
-        }
-    }
-}
-
-/// The alignment `T_base FK_B(q) T_tool ~ FK_A(q)`.
-#[derive(Debug, Clone, Serialize)]
-pub struct Alignment {
-    /// `T_base`: B's base frame in A's base frame.
-    pub base: Placement,
-    /// `T_tool`: A's TCP frame in B's TCP frame.
-    pub tool: Placement,
-    /// `T_base FK_B(q) T_tool` against `FK_A(q)`.
-    pub residual: PoseDifference,
-}
-
-/// One explanation of a difference the alignment leaves.
-#[derive(Debug, Clone, Serialize)]
-pub struct Hint {
-    /// `joint_offset`, `flipped_axis` or `length_scale`.
-    pub kind: &'static str,
-    /// The joint (from 1), for `joint_offset` and `flipped_axis`.
-    pub joint: Option<usize>,
-    /// The fitted value: the offset (rad or m; `q_B = q_A + offset`, or `offset - q_A` for a
-    /// flipped axis), or the scale `s` of B's lengths (`p_B -> s p_B` matches A).
-    pub value: f64,
-    /// The residual with this hint applied (and base and tool refitted).
-    pub residual: PoseDifference,
-    /// What it means, in words.
-    pub message: String,
-}
-
-/// Masses and inertias of A and B.
-#[derive(Debug, Clone, Serialize)]
-pub struct InertialComparison {
-    /// Total mass of A (tool included), kg.
-    pub total_mass_a_kg: f64,
-    /// Total mass of B (tool included), kg.
-    pub total_mass_b_kg: f64,
-    /// Gravity of A in A's base frame, m/s^2.
-    pub gravity_a: [f64; 3],
-    /// Gravity of B in A's base frame (through `T_base`), m/s^2.
-    pub gravity_b: [f64; 3],
-    /// Body by body, base to tip.
-    pub bodies: Vec<BodyDifference>,
-}
-
-/// One body of A and of B at `q = 0`, in A's base frame (B's through `T_base`).
-#[derive(Debug, Clone, Serialize)]
-pub struct BodyDifference {
-    /// The body (from 1): the body that joint `body` moves.
-    pub body: usize,
-    /// A's mass, kg.
-    pub mass_a_kg: f64,
-    /// B's mass, kg.
-    pub mass_b_kg: f64,
-    /// A's centre of mass, m.
-    pub com_a_m: [f64; 3],
-    /// B's centre of mass, m.
-    pub com_b_m: [f64; 3],
-    /// Distance between the two, m.
-    pub com_distance_m: f64,
-    /// A's inertia about its centre of mass, `[ixx, iyy, izz, ixy, ixz, iyz]`, kg m^2.
-    pub inertia_a_kg_m2: [f64; 6],
-    /// B's, the same way.
-    pub inertia_b_kg_m2: [f64; 6],
-    /// Largest principal value of the difference, `|I_A - I_B|_2`, kg m^2.
-    pub inertia_difference_kg_m2: f64,
-}
+use fit::{difference, Fitter, Variant};
+pub use report::{
+    Alignment, BodyDifference, CompareOptions, Comparison, Hint, HintKind, InertialComparison, JointRatings,
+    Placement, PoseDifference,
+};
 
 /// Compares model `a` with model `b` (see the [module docs](self)).
 ///
@@ -350,55 +182,6 @@ fn unit(rng: &mut SplitMix64) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 
-/// `angle` in `(-pi, pi]`.
-fn wrap_angle(angle: f64) -> f64 {
-    use std::f64::consts::{PI, TAU};
-    let wrapped = angle.rem_euclid(TAU);
-    if wrapped > PI {
-        wrapped - TAU
-    } else {
-        wrapped
-    }
-}
-
-/// ` (x deg)` for a revolute joint.
-fn degrees(kind: JointKind, value: f64) -> String {
-    match kind {
-        JointKind::Revolute => format!(" ({:.4} deg)", value.to_degrees()),
-        JointKind::Prismatic => String::new(),
-    }
-}
-
-/// `targets` against `base * poses * tool`, sample by sample.
-fn difference(
-    qs: &[Vec<f64>],
-    targets: &[Transform],
-    poses: &[Transform],
-    base: &Transform,
-    tool: &Transform,
-) -> PoseDifference {
-    let (mut max_p, mut sum_p, mut max_r, mut sum_r, mut worst) = (0.0f64, 0.0, 0.0f64, 0.0, 0);
-    for (k, (target, pose)) in targets.iter().zip(poses).enumerate() {
-        let predicted = base.compose(pose).compose(tool);
-        let dp = (target.translation - predicted.translation).norm();
-        let dr = rotation_log(&(target.rotation * predicted.rotation.transpose())).norm();
-        if dp > max_p {
-            (max_p, worst) = (dp, k);
-        }
-        max_r = max_r.max(dr);
-        sum_p += dp * dp;
-        sum_r += dr * dr;
-    }
-    let count = targets.len() as f64;
-    PoseDifference {
-        max_position_m: max_p,
-        rms_position_m: (sum_p / count).sqrt(),
-        max_orientation_rad: max_r,
-        rms_orientation_rad: (sum_r / count).sqrt(),
-        worst_q: qs[worst].clone(),
-    }
-}
-
 /// Masses, centres of mass and inertias at `q = 0` in A's base frame.
 fn compare_inertials(a: &Model, b: &Model, base: &Transform) -> InertialComparison {
     let world = |model: &Model, base: &Transform| -> Vec<Inertial> {
@@ -445,7 +228,9 @@ fn compare_inertials(a: &Model, b: &Model, base: &Transform) -> InertialComparis
 mod tests {
     use super::*;
     use crate::catalog;
+    use crate::math::{Mat3, Vec3};
     use crate::model::Joint;
+    use crate::spatial::rotation::{rotation_exp, rotation_log};
 
     fn options() -> CompareOptions {
         CompareOptions { samples: 40, seed: 7 }
@@ -549,7 +334,7 @@ mod tests {
         let hint = &c.hints[0];
         assert_eq!(
             (hint.kind, hint.joint),
-            ("joint_offset", Some(3)),
+            (HintKind::JointOffset, Some(3)),
             "{:?}",
             c.hints
         );
@@ -571,7 +356,7 @@ mod tests {
         let hint = &c.hints[0];
         assert_eq!(
             (hint.kind, hint.joint),
-            ("flipped_axis", Some(4)),
+            (HintKind::FlippedAxis, Some(4)),
             "{:?}",
             c.hints
         );
@@ -594,7 +379,7 @@ mod tests {
         });
         let c = compare(&ur3, &in_mm, &options()).unwrap();
         let hint = &c.hints[0];
-        assert_eq!(hint.kind, "length_scale", "{:?}", c.hints);
+        assert_eq!(hint.kind, HintKind::LengthScale, "{:?}", c.hints);
         assert!((hint.value - 1e-3).abs() < 1e-12, "{}", hint.value);
         assert!(hint.message.contains("millimetres"), "{}", hint.message);
         assert!(hint.residual.max_position_m < 1e-10);

@@ -31,7 +31,10 @@ pub use shape::{polyline_strokes, Shape};
 
 #[cfg(test)]
 mod tests {
+    use super::order::{Order, PenStart};
     use super::*;
+    use serde::Deserialize;
+    use std::f64::consts::FRAC_PI_2;
 
     fn close(a: Point2, b: Point2) -> bool {
         (a[0] - b[0]).hypot(a[1] - b[1]) < 1e-12

@@ -167,9 +167,6 @@ impl Summary {
                 }
             }
         }
-        for v in &self.violations {
-            self.warnings.push(Warning::Violation(v.clone()));
-        }
         if self.closed_path && self.closure_error > task.tracking_tolerance {
             self.warnings.push(Warning::OpenShape {
                 gap: self.closure_error,

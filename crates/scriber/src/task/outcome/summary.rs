@@ -1,83 +1,8 @@
 //! Statistics of a drawing run, accumulated sample by sample (no sample is stored).
 
-use serde::Serialize;
-
+pub use super::violation::{Violation, ViolationKind, When};
 use super::warning::Warning;
 use crate::model::Model;
-
-/// One kind of limit a sample can break. Serialises as its [`ViolationKind::key`].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum ViolationKind {
-    #[serde(rename = "joint_limit")]
-    /// Joint position outside its range.
-    PositionLimit,
-    /// Joint speed above its limit.
-    #[serde(rename = "speed")]
-    VelocityLimit,
-    /// Joint torque magnitude above its rating.
-    #[serde(rename = "rating")]
-    RatedTorque,
-    /// The pen is farther from the ideal path than the tracking tolerance.
-    #[serde(rename = "tracking")]
-    Tracking,
-    /// The path is not followed because the arm cannot get there: stretched out (tracking
-    /// error beyond the tolerance at a singular Jacobian whose lost direction is mostly a
-    /// translation of the pen, so the pen cannot move that way). Drawings certainly out of reach fail before the run
-    /// ([`crate::task::reach`]).
-    #[serde(rename = "reach")]
-    Reach,
-    /// A link's capsule reaches through the wall plane ([`crate::task::clearance`]); `joint`
-    /// holds the link number.
-    #[serde(rename = "wall_crossing")]
-    WallCrossing,
-}
-
-impl ViolationKind {
-    /// A short name for messages.
-    pub fn label(self) -> &'static str {
-        match self {
-            ViolationKind::PositionLimit => "joint limit",
-            ViolationKind::VelocityLimit => "velocity limit",
-            ViolationKind::RatedTorque => "rated torque",
-            ViolationKind::Tracking => "path not followed",
-            ViolationKind::Reach => "out of reach",
-            ViolationKind::WallCrossing => "link through the wall",
-        }
-    }
-
-    /// A stable machine name (`summary.json`'s verdict keys).
-    pub fn key(self) -> &'static str {
-        match self {
-            ViolationKind::PositionLimit => "joint_limit",
-            ViolationKind::VelocityLimit => "speed",
-            ViolationKind::RatedTorque => "rating",
-            ViolationKind::Tracking => "tracking",
-            ViolationKind::Reach => "reach",
-            ViolationKind::WallCrossing => "wall_crossing",
-        }
-    }
-
-    /// Every kind, in the order the verdict lists them.
-    pub const ALL: [ViolationKind; 6] = [
-        ViolationKind::PositionLimit,
-        ViolationKind::VelocityLimit,
-        ViolationKind::RatedTorque,
-        ViolationKind::Tracking,
-        ViolationKind::Reach,
-        ViolationKind::WallCrossing,
-    ];
-}
-
-/// Where in a run a sample lies.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct When {
-    /// Time, s.
-    pub time: f64,
-    /// 1-based segment.
-    pub segment: usize,
-    /// 1-based stroke (a drawing is one stroke until pen-up moves exist).
-    pub stroke: usize,
-}
 
 /// The largest magnitude of a joint's torque and when it happened.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -161,54 +86,6 @@ pub struct LinkClearance {
     pub distance: f64,
     /// When.
     pub at: When,
-}
-
-/// The first sample that broke a limit, and how often it was broken.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Violation {
-    /// What was broken.
-    pub kind: ViolationKind,
-    /// 1-based joint (0 for tracking, which concerns the whole arm).
-    pub joint: usize,
-    /// Time of the first violation, s.
-    pub time: f64,
-    /// 1-based segment of the first violation.
-    pub segment: usize,
-    /// The value at the first violation (rad, rad/s, N m or m).
-    pub value: f64,
-    /// The limit it broke.
-    pub limit: f64,
-    /// Number of samples that broke it.
-    pub samples: usize,
-    /// The worst value over the run.
-    pub worst: f64,
-    /// 1-based stroke of the first violation.
-    pub stroke: usize,
-}
-
-impl Violation {
-    /// A one-line human description.
-    pub fn describe(&self) -> String {
-        let who = if self.kind == ViolationKind::WallCrossing {
-            format!("link {}", self.joint)
-        } else if self.joint == 0 {
-            "pen".to_string()
-        } else {
-            format!("joint {}", self.joint)
-        };
-        format!(
-            "{}: {} first at t = {:.3} s (segment {}, stroke {}): {:.6} beyond {:.6}; {} samples, worst {:.6}",
-            self.kind.label(),
-            who,
-            self.time,
-            self.segment,
-            self.stroke,
-            self.value,
-            self.limit,
-            self.samples,
-            self.worst
-        )
-    }
 }
 
 /// Per-joint running statistics of one quantity.
@@ -331,7 +208,9 @@ pub struct Summary {
     pub min_manipulability: f64,
     /// Limits broken, first occurrence of each kind and joint.
     pub violations: Vec<Violation>,
-    /// Warnings for the user: typed, printed in plain words by `Display`.
+    /// Warnings for the user, typed, printed in plain words by `Display`: every warning but
+    /// the broken limits, which are [`Summary::violations`] (stored once);
+    /// [`Summary::all_warnings`] gives both in the order they are printed.
     pub warnings: Vec<Warning>,
     /// The largest `|tau|` of each joint and when it happened.
     pub torque_peaks: Vec<Peak>,
@@ -416,6 +295,24 @@ impl Summary {
             }
         }
         best
+    }
+
+    /// Every warning of the run in the order they are printed: the run's own (a singular
+    /// Jacobian, the timing's acceleration spikes), then each broken limit as a
+    /// [`Warning::Violation`], then the shape's and the spike episodes.
+    pub fn all_warnings(&self) -> Vec<Warning> {
+        let leading = self
+            .warnings
+            .iter()
+            .take_while(|w| matches!(w, Warning::Singular { .. } | Warning::AccelerationSpike))
+            .count();
+        let (before, after) = self.warnings.split_at(leading);
+        before
+            .iter()
+            .cloned()
+            .chain(self.violations.iter().cloned().map(Warning::Violation))
+            .chain(after.iter().cloned())
+            .collect()
     }
 
     /// Margin to the rated torque a joint: `rated - peak |tau|`, N m (negative: exceeded).

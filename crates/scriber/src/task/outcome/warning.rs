@@ -5,7 +5,7 @@ use std::fmt;
 
 use serde::Serialize;
 
-use super::summary::Violation;
+use super::violation::Violation;
 
 /// One warning of a run. `Display` gives the sentence printed after `warning:`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -268,7 +268,7 @@ mod tests {
 
     #[test]
     fn a_violation_kind_serialises_as_its_summary_key() {
-        for kind in crate::task::summary::ViolationKind::ALL {
+        for kind in super::super::violation::ViolationKind::ALL {
             assert_eq!(serde_json::to_value(kind).unwrap(), kind.key());
         }
     }

@@ -1030,7 +1030,7 @@ fn null_space(s: &SolverFile, model: &Model, schedule: &Schedule) -> Result<Opti
 
 #[cfg(test)]
 mod tests {
-    use crate::task::*;
+    use super::*;
 
     fn parse(text: &str) -> Result<Scenario> {
         Scenario::from_str(text, "test.toml", FsPath::new("."), "test")
