@@ -32,6 +32,19 @@ pub enum Order {
     File,
 }
 
+impl Order {
+    /// Both orders, the default first.
+    pub const ALL: [Order; 2] = [Order::Shortest, Order::File];
+
+    /// The name scenario files use (`[drawing] order`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Order::Shortest => "shortest",
+            Order::File => "file",
+        }
+    }
+}
+
 /// Where the pen is when the drawing starts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PenStart {

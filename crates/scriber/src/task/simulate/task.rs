@@ -28,6 +28,17 @@ pub enum Integrator {
 }
 
 impl Integrator {
+    /// Every method, in the order messages list them; the closed loop's gains are placeholders
+    /// (0) for the scenario's to replace.
+    pub const METHODS: [Integrator; 3] = [
+        Integrator::Euler,
+        Integrator::ClosedLoop {
+            position_gain: 0.0,
+            orientation_gain: 0.0,
+        },
+        Integrator::Rk4,
+    ];
+
     /// The name scenario files (`[solver] method`) and `summary.json` (`solver`) use.
     pub fn name(&self) -> &'static str {
         match self {
@@ -56,6 +67,9 @@ pub enum Dynamics {
 }
 
 impl Dynamics {
+    /// Every torque model, in the order messages list them.
+    pub const ALL: [Dynamics; 2] = [Dynamics::QuasiStatic, Dynamics::Full];
+
     /// The name scenario files and `summary.json` use: `"quasi-static"` or `"full"`.
     pub fn name(self) -> &'static str {
         match self {
