@@ -1,6 +1,15 @@
-//! The one decimation for display: torque curves kept as min/max buckets while a run streams
-//! its samples, so peaks survive whatever the number of samples. The figures and the report
-//! each keep one, sized to what they show; the CSV is never decimated.
+//! Every decimation for display, each keeping what a plot of its size can show, so peaks survive
+//! whatever the number of samples; the CSV is never decimated.
+//!
+//! - [`TorqueEnvelope`]: the torque curves, kept as min/max buckets while a run streams its
+//!   samples. The figures and the report each keep one, sized to what they show.
+//! - [`min_max_runs`]: a curve already in memory, split at its non-finite values and cut to a
+//!   number of points, again with min/max buckets, but keeping each bucket's extremes at their
+//!   own times (the envelope puts a bucket's minimum at its start and its maximum at its end).
+//!   The torque figure draws every series of every panel through it.
+//! - [`thin_run`] and [`thin_path`]: a polyline without the points closer to the last one kept
+//!   than the plot can tell apart: the torque figure's curves in pixels, the shape figure's
+//!   paths on the wall.
 
 use scriber::task::simulate::Sample;
 
@@ -98,6 +107,126 @@ impl TorqueEnvelope {
     }
 }
 
+/// If a series is broken by non-finite values into more pieces than this, the
+/// pieces are joined instead (hundreds of tiny fragments would draw nothing
+/// useful and make the SVG huge).
+const MAX_RUNS: usize = 200;
+
+/// Splits `points` into runs of finite points: a point with a non-finite coordinate ends a run.
+fn finite_runs(points: impl IntoIterator<Item = (f64, f64)>) -> Vec<Vec<(f64, f64)>> {
+    let mut runs: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current = Vec::new();
+    for (x, y) in points {
+        if x.is_finite() && y.is_finite() {
+            current.push((x, y));
+        } else if !current.is_empty() {
+            runs.push(std::mem::take(&mut current));
+        }
+    }
+    if !current.is_empty() {
+        runs.push(current);
+    }
+    runs
+}
+
+/// `runs`, or all of them joined into one when there are more than [`MAX_RUNS`].
+fn join_fragments(runs: Vec<Vec<(f64, f64)>>) -> Vec<Vec<(f64, f64)>> {
+    if runs.len() > MAX_RUNS {
+        vec![runs.concat()]
+    } else {
+        runs
+    }
+}
+
+/// Splits `(time[k], values[k])` into runs of finite samples (a non-finite
+/// time or value ends a run) and decimates each run so that all runs together
+/// have at most about `max_points` points, keeping the minimum and the maximum
+/// of every bucket so that peaks survive.
+pub fn min_max_runs(time: &[f64], values: &[f64], max_points: usize) -> Vec<Vec<(f64, f64)>> {
+    let runs = join_fragments(finite_runs(time.iter().copied().zip(values.iter().copied())));
+    let total: usize = runs.iter().map(Vec::len).sum();
+    if total <= max_points {
+        return runs;
+    }
+    runs.iter()
+        .map(|run| {
+            let budget = (max_points * run.len() / total).max(2);
+            min_max_buckets(run, budget)
+        })
+        .collect()
+}
+
+/// Reduces `points` to at most `max_points` points: the points are cut into
+/// `max_points / 2` buckets of consecutive points, and of each bucket the
+/// point with the smallest and the one with the largest value are kept, in
+/// their original order.
+fn min_max_buckets(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
+    let buckets = (max_points / 2).max(1);
+    if points.len() <= max_points || points.len() <= 2 {
+        return points.to_vec();
+    }
+    let mut out = Vec::with_capacity(buckets * 2);
+    for b in 0..buckets {
+        let lo = b * points.len() / buckets;
+        let hi = (b + 1) * points.len() / buckets;
+        let bucket = &points[lo..hi];
+        if bucket.is_empty() {
+            continue;
+        }
+        let (mut imin, mut imax) = (0, 0);
+        for (i, p) in bucket.iter().enumerate() {
+            if p.1 < bucket[imin].1 {
+                imin = i;
+            }
+            if p.1 > bucket[imax].1 {
+                imax = i;
+            }
+        }
+        let (first, second) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+        out.push(bucket[first]);
+        if second != first {
+            out.push(bucket[second]);
+        }
+    }
+    out
+}
+
+/// Thins a 2-D path: consecutive points closer than `min_step` to the last
+/// kept point are dropped (the last point of a run is always kept), and the
+/// path is split into runs at non-finite points.
+pub fn thin_path(points: &[[f64; 2]], min_step: f64) -> Vec<Vec<(f64, f64)>> {
+    let runs = finite_runs(points.iter().map(|p| (p[0], p[1])));
+    // Each run thinned on its own, before they are joined, so that each keeps its last point.
+    join_fragments(
+        runs.iter()
+            .map(|run| thin_run(run, (1.0, 1.0), min_step))
+            .collect(),
+    )
+}
+
+/// Drops points of a polyline that are closer than `min_px` pixels to the
+/// last kept point (the last point is always kept). `scale` is pixels per data
+/// unit on x and y; at `(1.0, 1.0)`, `min_px` is a distance in data units.
+/// Thick lines with many sub-pixel segments rasterise raggedly, and the SVG
+/// gets smaller; spikes survive because their points are far apart.
+pub fn thin_run(run: &[(f64, f64)], scale: (f64, f64), min_px: f64) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(run.len().min(4096));
+    let mut pending = None;
+    for &p in run {
+        match out.last() {
+            Some(&(lx, ly)) if ((p.0 - lx) * scale.0).hypot((p.1 - ly) * scale.1) < min_px => {
+                pending = Some(p);
+            }
+            _ => {
+                out.push(p);
+                pending = None;
+            }
+        }
+    }
+    out.extend(pending);
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,5 +296,56 @@ mod tests {
         assert_eq!(envelope.part(0)[0].len(), envelope.time().len());
         // Zero samples or zero buckets announced: still a bucket of at least one sample.
         assert!(!TorqueEnvelope::new(0, 0, 1).flush());
+    }
+
+    #[test]
+    fn decimation_keeps_global_extremes() {
+        // As many points as the torque figure draws of a series in a panel.
+        let max_points = 2400;
+        let n = 1_000_000;
+        let time: Vec<f64> = (0..n).map(|k| k as f64 * 1e-3).collect();
+        let mut values: Vec<f64> = (0..n).map(|k| (k as f64 * 1e-3).sin()).collect();
+        values[123_457] = 42.0;
+        values[876_543] = -17.0;
+        values[500_000] = f64::NAN;
+        let runs = min_max_runs(&time, &values, max_points);
+        let points: Vec<(f64, f64)> = runs.concat();
+        assert!(points.len() <= max_points, "{}", points.len());
+        assert_eq!(runs.len(), 2, "the NaN splits the line");
+        let (lo, hi) = points
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.1), hi.max(p.1))
+            });
+        assert_eq!(hi, 42.0);
+        assert_eq!(lo, -17.0);
+        assert!(points.contains(&(time[123_457], 42.0)));
+        // Order in time is kept.
+        assert!(points.windows(2).all(|w| w[0].0 < w[1].0));
+
+        let small = min_max_buckets(&[(0.0, 1.0), (1.0, 2.0)], 10);
+        assert_eq!(small.len(), 2);
+    }
+
+    #[test]
+    fn thinning_keeps_the_ends_of_every_run() {
+        // Steps of 0.1 thinned to 1: every 10th point, and each run's last one; the NaN splits.
+        let mut path: Vec<[f64; 2]> = (0..=25).map(|k| [k as f64 * 0.1, 0.0]).collect();
+        path.push([f64::NAN, 0.0]);
+        path.extend([[5.0, 5.0], [5.0, 5.5]]);
+        let runs = thin_path(&path, 0.95);
+        assert_eq!(runs.len(), 2, "{runs:?}");
+        let xs: Vec<f64> = runs[0].iter().map(|p| p.0).collect();
+        assert_eq!(xs.len(), 4, "{xs:?}");
+        assert_eq!((xs[0], xs[3]), (0.0, 2.5));
+        assert_eq!(runs[1], [(5.0, 5.0), (5.0, 5.5)]);
+        // In pixels: at 10 px per unit the two points are 5 px apart and stay; at 1 px per unit
+        // they are closer than 2 px, but the last point is kept.
+        assert_eq!(thin_run(&runs[1], (10.0, 10.0), 2.0), runs[1]);
+        assert_eq!(
+            thin_run(&runs[1], (1.0, 1.0), 2.0),
+            runs[1],
+            "the last point is kept"
+        );
     }
 }

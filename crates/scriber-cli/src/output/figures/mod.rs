@@ -10,7 +10,7 @@
 //!
 //! Large inputs are decimated before drawing (min/max per bucket, so peaks
 //! survive) and non-finite values are skipped: the line is broken where they
-//! are.
+//! are. Every such decimation and thinning is in [`crate::output::decimate`].
 //!
 //! Where things are:
 //!
@@ -21,8 +21,8 @@
 //!   and the two figures of the finished run.
 //! - `chart/`, the toolkit both figures are drawn with: the font, text sizes and colours
 //!   (`style.rs`), ranges, ticks and number formatting (`axis.rs`), where a legend goes
-//!   (`legend.rs`), polylines with gaps, dashes and wide lines (`lines.rs`), and rendering a
-//!   figure to both files (`mod.rs`).
+//!   (`legend.rs`), dashed and wide polylines (`lines.rs`), and rendering a figure to both files
+//!   (`mod.rs`).
 //! - `tests.rs`: tests of both figures through [`write_torques`] and [`write_shape`].
 
 mod chart;

@@ -12,12 +12,13 @@ use plotters::style::RGBColor;
 
 use super::chart::axis::{bounds, equal_ranges, nice_ticks, Axis, Ticks};
 use super::chart::legend::{legend_box_px, legend_hits, segment_hits_rect, LEGEND_CLEAR, LEGEND_INSET};
-use super::chart::lines::{dashes, draw_polyline, thin_path};
+use super::chart::lines::{dashes, draw_polyline};
 use super::chart::style::{
     bold_font, ensure_fonts, fitting_size, text_style, AXIS_DESC_SIZE, LEGEND_SIZE, MAIN_COLOR, MAJOR_GRID,
     MINOR_GRID, TEXT_COLOR, TICK_SIZE, TITLE_SIZE,
 };
 use super::chart::{write_both, DrawResult, Figure};
+use crate::output::decimate::thin_path;
 
 /// The shape drawn on the wall, ideal against actual.
 #[derive(Debug, Clone, Copy)]

@@ -12,13 +12,14 @@ use plotters::style::RGBColor;
 
 use super::chart::axis::{bounds, fmt_short, nice_ticks, padded_range, Axis, Ticks};
 use super::chart::legend::{legend_box_px, place_legend, LEGEND_CLEAR, LEGEND_INSET};
-use super::chart::lines::{decimate_runs, draw_polyline, thin_run};
+use super::chart::lines::draw_polyline;
 use super::chart::style::{
     bold_font, ensure_fonts, fitting_size, font, text_style, AXIS_DESC_SIZE, CAPTION_SIZE, LEGEND_SIZE,
     MAIN_COLOR, MAJOR_GRID, MINOR_GRID, NOTE_COLOR, NOTE_SIZE, OTHER_COLORS, TEXT_COLOR, TICK_SIZE,
     TITLE_SIZE,
 };
 use super::chart::{write_both, DrawResult, Figure};
+use crate::output::decimate::{min_max_runs, thin_run};
 
 /// One line series drawn in every joint panel (e.g. "total", "gravity",
 /// "contact", "inertial").
@@ -183,7 +184,7 @@ fn prepare_torques(plot: &TorquePlot) -> Result<TorqueFigure> {
         let lines: Vec<Vec<Vec<(f64, f64)>>> = plot
             .series
             .iter()
-            .map(|s| decimate_runs(plot.time, &s.per_joint[j], MAX_POINTS_PER_SERIES))
+            .map(|s| min_max_runs(plot.time, &s.per_joint[j], MAX_POINTS_PER_SERIES))
             .collect();
         let data = bounds(lines.iter().flatten().flatten().map(|p| p.1));
         let unit = plot.units[j];
@@ -518,7 +519,6 @@ fn draw_panel<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::figures::chart::lines::decimate_min_max;
 
     fn torque_fixture(samples: usize) -> (Vec<f64>, Vec<Vec<f64>>, Vec<Vec<f64>>) {
         let time: Vec<f64> = (0..samples).map(|k| k as f64 * 0.04).collect();
@@ -609,28 +609,5 @@ mod tests {
             write_torques(&dir.path().join("a.svg"), &dir.path().join("a.png"), &plot).unwrap_err()
         );
         assert!(err.contains("2 values for 3 sample times"), "{err}");
-    }
-
-    #[test]
-    fn decimation_keeps_global_extremes() {
-        let n = 1_000_000;
-        let time: Vec<f64> = (0..n).map(|k| k as f64 * 1e-3).collect();
-        let mut values: Vec<f64> = (0..n).map(|k| (k as f64 * 1e-3).sin()).collect();
-        values[123_457] = 42.0;
-        values[876_543] = -17.0;
-        values[500_000] = f64::NAN;
-        let runs = decimate_runs(&time, &values, MAX_POINTS_PER_SERIES);
-        let points: Vec<(f64, f64)> = runs.concat();
-        assert!(points.len() <= MAX_POINTS_PER_SERIES, "{}", points.len());
-        assert_eq!(runs.len(), 2, "the NaN splits the line");
-        let (lo, hi) = bounds(points.iter().map(|p| p.1)).unwrap();
-        assert_eq!(hi, 42.0);
-        assert_eq!(lo, -17.0);
-        assert!(points.contains(&(time[123_457], 42.0)));
-        // Order in time is kept.
-        assert!(points.windows(2).all(|w| w[0].0 < w[1].0));
-
-        let small = decimate_min_max(&[(0.0, 1.0), (1.0, 2.0)], 10);
-        assert_eq!(small.len(), 2);
     }
 }

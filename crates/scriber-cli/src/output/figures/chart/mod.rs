@@ -4,8 +4,7 @@
 //! - [`axis`]: the bounds of the data, axis ranges (with margins, or with equal scales),
 //!   round tick positions, and how tick labels and other numbers are written.
 //! - [`legend`]: where a legend box or a label covers the least of the data.
-//! - [`lines`]: polylines broken at non-finite values, thinned, dashed, and drawn wide on any
-//!   backend.
+//! - [`lines`]: polylines cut into dashes, and drawn wide on any backend.
 //!
 //! Here: [`Figure`], a figure drawn on any plotters backend, and [`write_both`], which renders
 //! one as SVG and as PNG and writes both files atomically.
