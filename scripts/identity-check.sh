@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Checks that a change left scriber's numbers alone: runs the default scenario, every
 # scenario in examples/ and the CLI tests' scenarios with the scriber of a base revision and
-# with the working tree's, and compares trajectory.csv and summary.json byte for byte (summary.json without its
-# `compute_seconds`, the one value that differs from run to run).
+# with the working tree's, and compares byte for byte trajectory.csv, summary.json (without
+# its `compute_seconds`, the one value that differs from run to run), the figures, the
+# terminal's tables, the warnings and the exit status.
 #
 #   scripts/identity-check.sh [BASE_REV]     # default BASE_REV: HEAD~1
 #
@@ -47,24 +48,32 @@ for case in "${cases[@]}"; do
         [[ $side == new ]] && bin=$new_bin
         status=0
         # shellcheck disable=SC2086 # an empty scenario means the built-in default
-        "$bin" draw $scenario --quiet --no-plots --no-report --out "$work/$side/$name" 2>"$work/$side-$name.err" || status=$?
+        "$bin" draw $scenario --no-report --out "$work/$side/$name" >"$work/$side-$name.out" 2>"$work/$side-$name.err" || status=$?
         echo "$status" >"$work/$side-$name.status"
+        # The tables name the output folder, which differs between the two sides.
+        sed -i "s#$work/$side/#OUT/#g" "$work/$side-$name.out"
     done
     result="identical"
     if ! cmp -s "$work/base-$name.status" "$work/new-$name.status"; then
         result="exit status differs ($(cat "$work/base-$name.status") vs $(cat "$work/new-$name.status"))"
     elif ! cmp -s "$work/base-$name.err" "$work/new-$name.err"; then
         result="warnings differ"
+    elif ! cmp -s "$work/base-$name.out" "$work/new-$name.out"; then
+        result="terminal output differs"
     elif ! cmp -s "$work/base/$name/trajectory.csv" "$work/new/$name/trajectory.csv"; then
         result="trajectory.csv differs"
     elif ! cmp -s <(strip_time "$work/base/$name/summary.json") <(strip_time "$work/new/$name/summary.json"); then
         result="summary.json differs"
+    else
+        for figure in shape.svg shape.png torques.svg torques.png; do
+            cmp -s "$work/base/$name/$figure" "$work/new/$name/$figure" || result="$figure differs"
+        done
     fi
     rows=$(($(wc -l <"$work/new/$name/trajectory.csv") - 1))
     printf '%-26s %8d rows  %s\n' "$name" "$rows" "$result"
     [[ $result == identical ]] || failed=1
 done
 if [[ $failed == 0 ]]; then
-    echo "every trajectory.csv, summary.json (but compute_seconds), warning and exit status is identical"
+    echo "every trajectory.csv, summary.json (but compute_seconds), figure, table, warning and exit status is identical"
 fi
 exit $failed

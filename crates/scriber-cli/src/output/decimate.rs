@@ -25,20 +25,28 @@ pub struct TorqueEnvelope {
     open_start: f64,
     open_end: f64,
     open_len: usize,
+    /// Display points of each closed bucket: 1 for a single sample, 2 otherwise.
+    widths: Vec<u8>,
 }
 
 impl TorqueEnvelope {
     /// An envelope of at most `buckets` buckets (two display points each) for a run of
     /// `samples` samples of a `dof`-joint arm.
     pub fn new(samples: usize, buckets: usize, dof: usize) -> Self {
+        TorqueEnvelope::with_stride(samples.div_ceil(buckets.max(1)).max(1), dof)
+    }
+
+    /// An envelope of buckets of `stride` samples.
+    fn with_stride(stride: usize, dof: usize) -> Self {
         TorqueEnvelope {
-            stride: samples.div_ceil(buckets.max(1)).max(1),
+            stride,
             time: Vec::new(),
             series: vec![vec![Vec::new(); dof]; 4],
             open: vec![vec![(f64::INFINITY, f64::NEG_INFINITY); dof]; 4],
             open_start: 0.0,
             open_end: 0.0,
             open_len: 0,
+            widths: Vec::new(),
         }
     }
 
@@ -74,6 +82,7 @@ impl TorqueEnvelope {
             return false;
         }
         let single = self.open_len == 1;
+        self.widths.push(if single { 1 } else { 2 });
         if single {
             self.time.push(self.open_end);
         } else {
@@ -93,6 +102,44 @@ impl TorqueEnvelope {
         }
         self.open_len = 0;
         true
+    }
+
+    /// The same envelope with at most `buckets` buckets, each the union of consecutive closed
+    /// ones: its minimum the smallest of their minima at the first one's start, its maximum
+    /// the largest of their maxima at the last one's end, what an envelope with the coarser
+    /// stride would have kept. A smaller plot (the report's) shows this one.
+    pub fn coarsened(&self, buckets: usize) -> TorqueEnvelope {
+        let group = self.widths.len().div_ceil(buckets.max(1)).max(1);
+        let mut coarse = TorqueEnvelope::with_stride(self.stride * group, self.series[0].len());
+        let mut first = 0;
+        for widths in self.widths.chunks(group) {
+            let points: usize = widths.iter().map(|&w| usize::from(w)).sum();
+            let (start, end) = (self.time[first], self.time[first + points - 1]);
+            let single = points == 1;
+            coarse.widths.push(if single { 1 } else { 2 });
+            coarse.time.push(start);
+            if !single {
+                coarse.time.push(end);
+            }
+            for (coarse_part, part) in coarse.series.iter_mut().zip(&self.series) {
+                for (coarse_values, values) in coarse_part.iter_mut().zip(part) {
+                    // A bucket's first point is its minimum and its last its maximum.
+                    let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
+                    let mut at = first;
+                    for &w in widths {
+                        low = low.min(values[at]);
+                        high = high.max(values[at + usize::from(w) - 1]);
+                        at += usize::from(w);
+                    }
+                    coarse_values.push(low);
+                    if !single {
+                        coarse_values.push(high);
+                    }
+                }
+            }
+            first += points;
+        }
+        coarse
     }
 
     /// The display times, s: one a single-sample bucket, two (start, end) otherwise.
@@ -276,6 +323,33 @@ mod tests {
         assert_eq!(envelope.time(), [0.0, 1.0, 1.5, 2.5, 3.0, 4.0, 4.5]);
         assert_eq!(envelope.part(0)[0], [-2.0, 11.0, -5.0, 14.0, -8.0, 17.0, -9.0]);
         assert_eq!(envelope.part(1)[0], [0.0; 7]);
+    }
+
+    /// Coarsening an envelope by whole buckets gives what an envelope with the coarser
+    /// stride keeps, for runs that end on a bucket boundary and runs that end with a lone
+    /// sample (its one-point bucket then joins the last group).
+    #[test]
+    fn a_coarsened_envelope_is_the_envelope_of_the_coarser_stride() {
+        let tau_of = |i: usize| [((i * 7919) % 23) as f64 - 11.0 + 0.01 * i as f64];
+        let zero = [0.0];
+        for samples in [96, 97, 100, 1] {
+            let fill = |envelope: &mut TorqueEnvelope| {
+                for i in 0..samples {
+                    let tau = tau_of(i);
+                    envelope.add(&one_joint_sample(i, i as f64 * 0.25, &tau, &zero));
+                }
+                envelope.flush();
+            };
+            // Stride 4 coarsened to 8 buckets of 12 samples, against stride 12 directly.
+            let mut fine = TorqueEnvelope::with_stride(4, 1);
+            fill(&mut fine);
+            let mut direct = TorqueEnvelope::with_stride(12, 1);
+            fill(&mut direct);
+            let coarse = fine.coarsened(fine.widths.len().div_ceil(3));
+            assert_eq!(coarse.time(), direct.time(), "{samples} samples");
+            assert_eq!(coarse.part(0), direct.part(0), "{samples} samples");
+            assert!(coarse.widths.len() <= fine.widths.len().div_ceil(3));
+        }
     }
 
     #[test]

@@ -2,11 +2,11 @@
 //! the file is a view of the same values the terminal and the report show. Keys are only
 //! ever added (other tools read them); the verdict comes first.
 
+use crate::output::run::DrawRun;
 use scriber::task::redundancy::joint_limit_margins;
-use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{Dynamics, Integrator};
-use scriber::task::summary::{JointStats, Summary, Violation, When};
-use scriber::task::verdict::{InSpike, Verdict};
+use scriber::task::summary::{JointStats, Violation, When};
+use scriber::task::verdict::InSpike;
 use scriber::task::warning::Warning;
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
@@ -42,11 +42,12 @@ pub struct SummaryJson<'a> {
 }
 
 impl<'a> SummaryJson<'a> {
-    /// The summary of `scenario`'s run, computed in `seconds`.
-    pub fn new(scenario: &'a Scenario, summary: &'a Summary, seconds: f64) -> Self {
+    /// The file of `run`.
+    pub fn new(run: &'a DrawRun) -> Self {
+        let (scenario, summary) = (run.scenario, &run.summary);
         let task = &scenario.task;
         SummaryJson {
-            verdict: VerdictJson::new(summary),
+            verdict: VerdictJson::new(run),
             scenario: &scenario.name,
             robot: &summary.robot,
             samples: summary.samples,
@@ -98,7 +99,7 @@ impl<'a> SummaryJson<'a> {
             warnings: summary.all_warnings().iter().map(ToString::to_string).collect(),
             warnings_typed: summary.warnings.iter().collect(),
             notes: &scenario.notes,
-            compute_seconds: seconds,
+            compute_seconds: run.compute_seconds,
         }
     }
 }
@@ -245,8 +246,8 @@ struct VerdictJson {
 }
 
 impl VerdictJson {
-    fn new(summary: &Summary) -> Self {
-        let verdict = Verdict::of(summary);
+    fn new(run: &DrawRun) -> Self {
+        let (verdict, summary) = (&run.verdict, &run.summary);
         VerdictJson {
             feasible: verdict.feasible,
             limiting_joint: verdict.limiting_joint.clone().map(|j| LimitingJointJson {
@@ -327,7 +328,7 @@ impl VerdictJson {
                 segment: c.at.segment,
                 stroke: c.at.stroke,
             }),
-            lines: verdict.lines(summary),
+            lines: run.verdict_lines(),
         }
     }
 }

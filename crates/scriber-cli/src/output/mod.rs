@@ -4,9 +4,15 @@
 //! previous set whole. Within it each file is still written to a temporary sibling and
 //! renamed over the destination, so that a file is never seen half written.
 //!
+//! - [`run`], the typed record of a run ([`run::DrawRun`]): every output below is a view of
+//!   it, and its verdict is computed once.
+//! - [`recorder`], the one per-sample recorder: one torque envelope, the pen's trace, the
+//!   report's replay.
+//! - [`names`], the output files' names, written once.
 //! - [`set`], the output folder replaced as a whole, the user's own files carried over.
+//! - [`terminal`], the tables and lines `scriber draw` prints.
 //! - [`csv`], `trajectory.csv`: one column table drives the header and the rows.
-//! - [`decimate`], the one min/max decimation the figures and the report display.
+//! - [`decimate`], every display decimation (the torque envelope, min/max runs, thinning).
 //! - [`figures`], the PNG and SVG plots: joint torques over time, the shape on the wall.
 //! - [`report`], `report.html`: the verdict, the summary, interactive plots, the 3D replay.
 //! - [`json`], `summary.json`: the library's typed summary and verdict as typed records.
@@ -15,8 +21,12 @@ pub mod csv;
 pub mod decimate;
 pub mod figures;
 pub mod json;
+pub mod names;
+pub mod recorder;
 pub mod report;
+pub mod run;
 pub mod set;
+pub mod terminal;
 
 use anyhow::{Context, Result};
 use std::io::Write;

@@ -8,7 +8,7 @@
 //!   in: between those two renames, a window of two system calls, the output folder does not
 //!   exist (the old set is whole beside it, under the staging name).
 //! - The user's own files in the output folder (every name a draw run does not write, see
-//!   [`OUTPUT_NAMES`]) are carried into the staging folder as hard links (folders are
+//!   [`super::names::ALL`]) are carried into the staging folder as hard links (folders are
 //!   recreated with their owner and permissions, not their timestamps; their files linked)
 //!   just before the swap, so they are in the output folder before and after it. A file that
 //!   cannot be linked (on another filesystem mounted inside the output folder, say) fails
@@ -28,19 +28,6 @@
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard, Once};
-
-/// Every name a draw run writes into its output folder. Anything else there is the user's
-/// and is carried over to the new set. Names starting with `.scriber-` are temporary files
-/// of earlier scriber versions, which are not carried over either.
-pub const OUTPUT_NAMES: [&str; 7] = [
-    "trajectory.csv",
-    "summary.json",
-    "shape.svg",
-    "shape.png",
-    "torques.svg",
-    "torques.png",
-    "report.html",
-];
 
 /// The staging folder of this process and the output folder it will replace, for the signal
 /// handler (which removes the staging folder) and for messages (which name the output
@@ -294,7 +281,7 @@ fn carry_user_files(target: &Path, staging: &Path) -> std::io::Result<()> {
         let entry = entry?;
         let name = entry.file_name();
         let text = name.to_string_lossy();
-        if OUTPUT_NAMES.contains(&text.as_ref()) {
+        if super::names::ALL.contains(&text.as_ref()) {
             // A replaced output keeps the permissions the user gave it.
             let new = staging.join(&name);
             if new.is_file() {

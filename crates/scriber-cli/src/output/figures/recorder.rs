@@ -1,20 +1,19 @@
-//! What the figures keep while a run streams its samples (the torque envelope and the pen's
-//! trace on the wall), and the figures of the finished run.
+//! What the shape figure keeps while a run streams its samples (the pen's trace on the
+//! wall, at every torque bucket's ends and every change of the pen), and the figures of the
+//! finished run.
 
 use super::{write_shape, write_torques, Series, ShapePlot, TorquePlot};
 use crate::output::decimate::TorqueEnvelope;
+use crate::output::names;
 use anyhow::Result;
 use scriber::task::scenario::Scenario;
-use scriber::task::simulate::{Dynamics, Sample};
+use scriber::task::simulate::Dynamics;
 use std::path::Path;
 
-/// How many plot buckets to keep; each keeps its minimum and maximum, so peaks survive.
-const PLOT_BUCKETS: usize = 4000;
-
-/// Plot data kept while streaming: the torque envelope, and the pen tip on the wall at every
-/// bucket's ends and every change of the pen.
+/// The pen tip on the wall kept while streaming: at every torque bucket's ends and every
+/// change of the pen (the buckets come from the run's one torque envelope).
+#[derive(Default)]
 pub struct FigureRecorder {
-    torques: TorqueEnvelope,
     /// The pen tip on the wall while the pen is down, mm; strokes separated by NaN.
     drawn: Vec<[f64; 2]>,
     /// Whether the previous sample had the pen down.
@@ -22,36 +21,33 @@ pub struct FigureRecorder {
 }
 
 impl FigureRecorder {
-    /// A recorder for a run of `samples` samples of a `dof`-joint arm.
-    pub fn new(samples: usize, dof: usize) -> Self {
-        FigureRecorder {
-            torques: TorqueEnvelope::new(samples, PLOT_BUCKETS, dof),
-            drawn: Vec::new(),
-            pen_down: None,
-        }
+    /// An empty trace.
+    pub fn new() -> Self {
+        FigureRecorder::default()
     }
 
-    /// Feeds one sample, the pen tip at `wall_mm` on the wall (mm).
-    pub fn add(&mut self, sample: &Sample, wall_mm: [f64; 2]) {
+    /// Feeds one sample: whether its pen is down, the pen tip at `wall_mm` on the wall (mm),
+    /// whether the sample `opens` a torque bucket and whether it `closes` one.
+    pub fn add(&mut self, pen_down: bool, wall_mm: [f64; 2], opens: bool, closes: bool) {
         // Every change of the pen is kept, so strokes start and end where they do.
-        match (self.pen_down, sample.pen_down) {
+        match (self.pen_down, pen_down) {
             (Some(false), true) | (None, true) => self.drawn.push(wall_mm),
             (Some(true), false) => self.drawn.extend([wall_mm, [f64::NAN, f64::NAN]]),
             _ => {}
         }
-        self.pen_down = Some(sample.pen_down);
-        if self.torques.between_buckets() && sample.pen_down {
+        self.pen_down = Some(pen_down);
+        if opens && pen_down {
             self.drawn.push(wall_mm);
         }
-        if self.torques.add(sample) {
+        if closes {
             self.bucket_closed(wall_mm);
         }
     }
 
-    /// Closes the last bucket at the end of the run.
-    pub fn finish(&mut self) {
+    /// Ends the trace; `closes`: the end of the run closed a torque bucket.
+    pub fn finish(&mut self, closes: bool) {
         let wall_mm = self.drawn.last().copied().unwrap_or([0.0, 0.0]);
-        if self.torques.flush() {
+        if closes {
             self.bucket_closed(wall_mm);
         }
     }
@@ -62,8 +58,9 @@ impl FigureRecorder {
         }
     }
 
-    /// Writes `shape.svg/png` and `torques.svg/png` of `scenario`'s finished run into `out`.
-    pub fn write(&self, scenario: &Scenario, out: &Path) -> Result<()> {
+    /// Writes `shape.svg/png` and `torques.svg/png` of `scenario`'s finished run, whose torque
+    /// envelope is `torques`, into `out`.
+    pub fn write(&self, torques: &TorqueEnvelope, scenario: &Scenario, out: &Path) -> Result<()> {
         let plots = self;
         let task = &scenario.task;
         let mm = |p: &[f64; 2]| [p[0] * 1e3, p[1] * 1e3];
@@ -87,8 +84,8 @@ impl FigureRecorder {
         let start = mm(&task.path.segments[0].start());
         let title = format!("{}: drawn path on the wall", scenario.name);
         write_shape(
-            &out.join("shape.svg"),
-            &out.join("shape.png"),
+            &out.join(names::SHAPE_SVG),
+            &out.join(names::SHAPE_PNG),
             &ShapePlot {
                 title: &title,
                 ideal: &ideal,
@@ -103,7 +100,7 @@ impl FigureRecorder {
         let rated = task.model.rated_torques();
         let mut series = vec![Series {
             label: "total",
-            per_joint: plots.torques.part(0),
+            per_joint: torques.part(0),
         }];
         let full = task.dynamics == Dynamics::Full;
         let parts = [("gravity", 1), ("contact", 2), ("inertial", 3)];
@@ -113,16 +110,16 @@ impl FigureRecorder {
             }
             series.push(Series {
                 label,
-                per_joint: plots.torques.part(s),
+                per_joint: torques.part(s),
             });
         }
         let title = format!("{} on {}: joint torques", scenario.name, task.model.name());
         write_torques(
-            &out.join("torques.svg"),
-            &out.join("torques.png"),
+            &out.join(names::TORQUES_SVG),
+            &out.join(names::TORQUES_PNG),
             &TorquePlot {
                 title: &title,
-                time: plots.torques.time(),
+                time: torques.time(),
                 series: &series,
                 joint_labels: &labels,
                 units: &units,

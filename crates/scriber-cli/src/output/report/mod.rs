@@ -97,13 +97,15 @@ mod tests {
         use scriber::task::simulate::simulate;
         let mut scenario = Scenario::report();
         scenario.name = "</script><script>alert(1)</script><!--".into();
-        let mut recorder = ReportRecorder::new(&scenario);
+        let mut recorder = crate::output::recorder::RunRecorder::new(&scenario, true);
         let summary = simulate(&scenario.task, |s| {
             recorder.add(s);
             std::ops::ControlFlow::Continue(())
         })
         .expect("the report scenario runs");
-        let page = render(&recorder.finish(&scenario, &summary)).expect("a page");
+        let run = crate::output::run::DrawRun::new(&scenario, summary, 0.0);
+        let data = recorder.finish().report_data(&run).expect("a report");
+        let page = render(&data).expect("a page");
         assert!(!page.contains("alert(1)</script>") && !page.contains("<script><"));
         let open = r#"<script id="scriber-data" type="application/json">"#;
         let start = page.find(open).expect("the data element") + open.len();

@@ -1,18 +1,19 @@
 //! Keeps, while a run streams its samples, the bounded share of them the report displays.
 //!
-//! Torque curves keep per bucket of samples the minimum and the maximum of every series, so
-//! peaks survive decimation; the replay keeps every `stride`-th sample (and the last), with
+//! Torque curves are the run's one torque envelope ([`crate::output::recorder`]) coarsened
+//! to [`TORQUE_BUCKETS`] buckets of the minimum and the maximum of every series, so peaks
+//! survive decimation; the replay keeps every `stride`-th sample (and the last), with
 //! the arm's frame origins from forward kinematics. Memory is bounded by the display size,
 //! whatever the number of samples; the CSV is never decimated.
 
 use super::data::{JointCurves, Replay, ReportData, TorqueSeries, WallPath, WallPlane};
 use crate::output::decimate::TorqueEnvelope;
+use crate::output::run::DrawRun;
 use scriber::algorithm::forward_kinematics;
 use scriber::math::Vec3;
 use scriber::model::{Data, Model};
 use scriber::task::scenario::Scenario;
 use scriber::task::simulate::{Dynamics, Sample};
-use scriber::task::summary::Summary;
 
 /// At most this many torque buckets (two display points each).
 pub const TORQUE_BUCKETS: usize = 1000;
@@ -30,7 +31,6 @@ pub struct ReportRecorder {
     data: Data,
     wall: scriber::task::Wall,
     stride: usize,
-    torques: TorqueEnvelope,
     time: Vec<f64>,
     chain: Vec<f64>,
     /// Which of `[base, joint 1, link 1, joint 2, link 2, ..., tcp]` the chain keeps
@@ -66,7 +66,6 @@ impl ReportRecorder {
         let model = task.model.clone();
         ReportRecorder {
             data: Data::new(&model),
-            torques: TorqueEnvelope::new(samples, TORQUE_BUCKETS, model.dof()),
             model,
             wall: task.wall,
             stride: samples.div_ceil(REPLAY_SAMPLES).max(1),
@@ -83,7 +82,6 @@ impl ReportRecorder {
 
     /// Feeds one sample of the run.
     pub fn add(&mut self, sample: &Sample) {
-        self.torques.add(sample);
         let down = pen_down(sample);
         if sample.index % self.stride == 0 {
             self.record_pose(sample.q, sample.time, down);
@@ -136,9 +134,11 @@ impl ReportRecorder {
         self.drawn_mm.push([round_m(w[0] * 1e3), round_m(w[1] * 1e3)]);
     }
 
-    /// Closes the recording and assembles the report of `scenario`'s run.
-    pub fn finish(mut self, scenario: &Scenario, summary: &Summary) -> ReportData {
-        self.torques.flush();
+    /// Closes the recording and assembles the report of `run`, whose torque envelope is
+    /// `torques`.
+    pub fn finish(mut self, run: &DrawRun, torques: &TorqueEnvelope) -> ReportData {
+        let (scenario, summary) = (run.scenario, &run.summary);
+        let torques = torques.coarsened(TORQUE_BUCKETS);
         if let Some((q, time, down, _)) = self.last.take() {
             self.record_pose(&q, time, down);
         }
@@ -161,7 +161,7 @@ impl ReportRecorder {
             })
             .collect();
         let rated = task.model.rated_torques();
-        let parts: Vec<&[Vec<f64>]> = (0..4).map(|p| self.torques.part(p)).collect();
+        let parts: Vec<&[Vec<f64>]> = (0..4).map(|p| torques.part(p)).collect();
         let rounded = |v: &Vec<f64>| v.iter().map(|&x| round_sig(x)).collect::<Vec<_>>();
         let joints = task
             .model
@@ -185,27 +185,22 @@ impl ReportRecorder {
         let joint_points = (0..task.model.dof())
             .map(|j| keep.iter().rposition(|&k| k <= 1 + 2 * j).unwrap_or(0))
             .collect();
-        let verdict_lines = scriber::task::verdict::Verdict::of(summary).lines(summary);
         ReportData {
             scriber_version: env!("CARGO_PKG_VERSION"),
             scenario_name: scenario.name.clone(),
             robot: task.model.name().to_string(),
             scenario: super::data::describe_scenario(scenario),
             summary: super::data::summary_table(scenario, summary),
-            verdict: verdict_lines
-                .first()
-                .map(|line| line.trim_start_matches("verdict: ").to_string()),
+            verdict: Some(run.headline.clone()),
             headroom: Some(
-                verdict_lines
+                run.details
                     .iter()
-                    .skip(1)
-                    .filter_map(|line| line.trim().split_once(": "))
-                    .map(|(key, value)| (key.to_string(), value.to_string()))
+                    .map(|d| (d.topic.clone(), d.text.clone()))
                     .collect(),
             ),
             strokes: Some(summary.strokes),
             torques: TorqueSeries {
-                time: self.torques.time().iter().map(|&t| round_sig(t)).collect(),
+                time: torques.time().iter().map(|&t| round_sig(t)).collect(),
                 segment_starts: task.schedule.segments.iter().map(|s| s.start_time).collect(),
                 inertial: task.dynamics == Dynamics::Full,
                 joints,
@@ -273,6 +268,7 @@ fn wall_plane(wall: &scriber::task::Wall, ideal_mm: &[[f64; 2]]) -> WallPlane {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::output::recorder::RunRecorder;
     use scriber::task::simulate::simulate;
     use std::ops::ControlFlow;
 
@@ -280,7 +276,7 @@ mod tests {
     #[test]
     fn decimation_is_bounded_and_keeps_extremes() {
         let scenario = Scenario::report();
-        let mut recorder = ReportRecorder::new(&scenario);
+        let mut recorder = RunRecorder::new(&scenario, true);
         let n = scenario.task.model.dof();
         let (mut lo, mut hi) = (vec![f64::INFINITY; n], vec![f64::NEG_INFINITY; n]);
         let mut last_time = 0.0;
@@ -294,7 +290,8 @@ mod tests {
             ControlFlow::Continue(())
         })
         .expect("the report scenario runs");
-        let report = recorder.finish(&scenario, &summary);
+        let run = DrawRun::new(&scenario, summary, 0.0);
+        let report = recorder.finish().report_data(&run).expect("a report");
         assert!(report.torques.time.len() <= 2 * TORQUE_BUCKETS);
         assert!(report.replay.time.len() <= REPLAY_SAMPLES + 1);
         assert_eq!(report.replay.time.last().copied(), Some(last_time));
@@ -324,7 +321,7 @@ mod tests {
     #[test]
     fn chain_ends_at_the_pen() {
         let scenario = Scenario::report();
-        let mut recorder = ReportRecorder::new(&scenario);
+        let mut recorder = RunRecorder::new(&scenario, true);
         let mut tcp = Vec::new();
         let summary = simulate(&scenario.task, |s| {
             recorder.add(s);
@@ -332,7 +329,8 @@ mod tests {
             ControlFlow::Continue(())
         })
         .expect("the report scenario runs");
-        let report = recorder.finish(&scenario, &summary);
+        let run = DrawRun::new(&scenario, summary, 0.0);
+        let report = recorder.finish().report_data(&run).expect("a report");
         let k = report.replay.points_per_sample;
         let wall = scenario.task.wall;
         for (i, &time) in report.replay.time.iter().enumerate() {

@@ -163,6 +163,30 @@ pub struct Headroom {
     pub at: Option<When>,
 }
 
+/// One item of a verdict: what it is about (`limiting joint`, `first rated torque`, `force
+/// headroom`, ...) and what was found, in words. `Display` gives the terminal's line,
+/// `topic: text`, or the text alone where it is a sentence of its own.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VerdictDetail {
+    /// What the item is about.
+    pub topic: String,
+    /// What was found.
+    pub text: String,
+    /// Whether the line reads `topic: text` (else the text alone).
+    #[serde(skip)]
+    pub labelled: bool,
+}
+
+impl std::fmt::Display for VerdictDetail {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.labelled {
+            write!(f, "{}: {}", self.topic, self.text)
+        } else {
+            f.write_str(&self.text)
+        }
+    }
+}
+
 /// What a person needs to act on a run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Verdict {
@@ -235,21 +259,30 @@ impl Verdict {
         }
     }
 
-    /// The verdict in a few plain lines.
-    pub fn lines(&self, summary: &Summary) -> Vec<String> {
-        let mut lines = Vec::new();
-        lines.push(if self.feasible {
-            "verdict: FEASIBLE: no joint limit, speed, rating, tracking, reach or wall limit broken"
-                .to_string()
+    /// The headline: `FEASIBLE: ...` or `NOT FEASIBLE: n limit(s) broken`.
+    pub fn headline(&self, summary: &Summary) -> String {
+        if self.feasible {
+            "FEASIBLE: no joint limit, speed, rating, tracking, reach or wall limit broken".to_string()
         } else {
-            format!(
-                "verdict: NOT FEASIBLE: {} limit(s) broken",
-                summary.violations.len()
-            )
-        });
+            format!("NOT FEASIBLE: {} limit(s) broken", summary.violations.len())
+        }
+    }
+
+    /// What the verdict found, one [`VerdictDetail`] an item, in the order the terminal
+    /// prints them: the limiting joint, the first violation of each kind, the force headroom,
+    /// the pressing each joint needs, the closest link to the wall.
+    pub fn details(&self, summary: &Summary) -> Vec<VerdictDetail> {
+        let mut details = Vec::new();
+        let mut push = |topic: String, text: String| {
+            details.push(VerdictDetail {
+                topic,
+                text,
+                labelled: true,
+            })
+        };
         if let Some(j) = &self.limiting_joint {
-            lines.push(format!(
-                "  limiting joint: {} at {:.1}% of its rating ({:.4} of {:.1}) at t = {:.3} s, segment {}, stroke {}",
+            let mut text = format!(
+                "{} at {:.1}% of its rating ({:.4} of {:.1}) at t = {:.3} s, segment {}, stroke {}",
                 j.joint,
                 j.share * 100.0,
                 j.peak,
@@ -257,7 +290,7 @@ impl Verdict {
                 j.at.time,
                 j.at.segment,
                 j.at.stroke
-            ));
+            );
             if let Some(spike) = &j.in_spike {
                 let verdict = if j.set_by_spike() {
                     format!(
@@ -270,10 +303,9 @@ impl Verdict {
                         j.peak_without_inertia
                     )
                 };
-                if let Some(line) = lines.last_mut() {
-                    line.push_str(&format!(", {}{verdict}", spike.clause()));
-                }
+                text.push_str(&format!(", {}{verdict}", spike.clause()));
             }
+            push("limiting joint".to_string(), text);
         }
         for (k, v) in self.first_violations.iter().enumerate() {
             let who = match v.kind {
@@ -281,68 +313,87 @@ impl Verdict {
                 _ if v.joint == 0 => "pen".to_string(),
                 _ => format!("joint {}", v.joint),
             };
-            lines.push(format!(
-                "  first {}: {} at t = {:.3} s, segment {}, stroke {} ({:.6} vs limit {:.6})",
-                v.kind.label(),
-                who,
-                v.time,
-                v.segment,
-                v.stroke,
-                v.value,
-                v.limit
-            ));
+            let mut text = format!(
+                "{} at t = {:.3} s, segment {}, stroke {} ({:.6} vs limit {:.6})",
+                who, v.time, v.segment, v.stroke, v.value, v.limit
+            );
             if let Some(spike) = self.first_violations_in_spike.get(k).and_then(Option::as_ref) {
-                if let Some(line) = lines.last_mut() {
-                    line.push_str(&format!(", {}", spike.clause()));
-                }
+                text.push_str(&format!(", {}", spike.clause()));
             }
+            push(format!("first {}", v.kind.label()), text);
         }
-        match &self.headroom {
+        let headroom = match &self.headroom {
             Some(Headroom {
                 force: Some(f),
                 joint,
                 at,
-            }) if f.is_finite() => lines.push(format!(
-                "  force headroom: up to {:.3} N pressing (now {:.3} N); joint {} binds{}",
+            }) if f.is_finite() => Some(format!(
+                "up to {:.3} N pressing (now {:.3} N); joint {} binds{}",
                 f,
                 summary.force,
                 joint,
                 at.map_or(String::new(), |a| format!(" at t = {:.3} s", a.time))
             )),
             Some(Headroom { force: Some(_), .. }) => {
-                lines.push("  force headroom: unbounded (the pressing force loads no rated joint)".to_string())
+                Some("unbounded (the pressing force loads no rated joint)".to_string())
             }
-            Some(Headroom { force: None, joint, .. }) => lines.push(format!(
-                "  force headroom: none: joint {joint} breaks its rating at every pressing force"
+            Some(Headroom {
+                force: None, joint, ..
+            }) => Some(format!(
+                "none: joint {joint} breaks its rating at every pressing force"
             )),
-            None if summary.force <= 0.0 && summary.rated.iter().any(Option::is_some) => lines.push(
-                "  force headroom: not computed: the run presses with 0 N, which leaves the contact torque's direction unknown"
+            None if summary.force <= 0.0 && summary.rated.iter().any(Option::is_some) => Some(
+                "not computed: the run presses with 0 N, which leaves the contact torque's direction unknown"
                     .to_string(),
             ),
-            None => {}
+            None => None,
+        };
+        if let Some(text) = headroom {
+            push("force headroom".to_string(), text);
         }
         for (i, interval) in summary.headroom.iter().enumerate() {
             if let Some(h) = interval.filter(|h| h.lowest > 0.0 && h.largest_force().is_some()) {
-                lines.push(format!(
-                    "  joint {} needs at least {:.3} N of pressing to stay within its rating",
-                    i + 1,
-                    h.lowest
-                ));
+                details.push(VerdictDetail {
+                    topic: "pressing needed".to_string(),
+                    text: format!(
+                        "joint {} needs at least {:.3} N of pressing to stay within its rating",
+                        i + 1,
+                        h.lowest
+                    ),
+                    labelled: false,
+                });
             }
         }
         if let Some(c) = &self.link_clearance {
-            lines.push(format!(
-                "  closest link to the wall: link {} at {:.1} mm{} (t = {:.3} s)",
-                c.link,
-                c.distance * 1e3,
-                if c.distance < 0.0 {
-                    ", THROUGH the wall"
-                } else {
-                    ""
-                },
-                c.at.time
-            ));
+            details.push(VerdictDetail {
+                topic: "closest link to the wall".to_string(),
+                text: format!(
+                    "link {} at {:.1} mm{} (t = {:.3} s)",
+                    c.link,
+                    c.distance * 1e3,
+                    if c.distance < 0.0 {
+                        ", THROUGH the wall"
+                    } else {
+                        ""
+                    },
+                    c.at.time
+                ),
+                labelled: true,
+            });
         }
-        lines
+        details
     }
+
+    /// The verdict in a few plain lines: `verdict: ` and the [headline](Verdict::headline),
+    /// then each [detail](Verdict::details) indented.
+    pub fn lines(&self, summary: &Summary) -> Vec<String> {
+        verdict_lines(&self.headline(summary), &self.details(summary))
+    }
+}
+
+/// The lines of a verdict with `headline` and `details` (see [`Verdict::lines`]).
+pub fn verdict_lines(headline: &str, details: &[VerdictDetail]) -> Vec<String> {
+    std::iter::once(format!("verdict: {headline}"))
+        .chain(details.iter().map(|d| format!("  {d}")))
+        .collect()
 }

@@ -1,0 +1,28 @@
+//! The files a draw run writes into its output folder, named once.
+
+/// One row a kept sample ([`csv`](super::csv)).
+pub const TRAJECTORY: &str = "trajectory.csv";
+/// The summary and verdict ([`json`](super::json)).
+pub const SUMMARY: &str = "summary.json";
+/// The drawn shape on the wall ([`figures`](super::figures)).
+pub const SHAPE_SVG: &str = "shape.svg";
+/// The drawn shape, as a picture.
+pub const SHAPE_PNG: &str = "shape.png";
+/// The joint torques over time.
+pub const TORQUES_SVG: &str = "torques.svg";
+/// The joint torques, as a picture.
+pub const TORQUES_PNG: &str = "torques.png";
+/// The HTML report ([`report`](super::report)).
+pub const REPORT: &str = "report.html";
+
+/// Every name a draw run writes. Anything else in the output folder is the user's and is
+/// carried over to the new set ([`set`](super::set)).
+pub const ALL: [&str; 7] = [
+    TRAJECTORY,
+    SUMMARY,
+    SHAPE_SVG,
+    SHAPE_PNG,
+    TORQUES_SVG,
+    TORQUES_PNG,
+    REPORT,
+];

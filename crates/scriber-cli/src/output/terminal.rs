@@ -1,0 +1,89 @@
+//! The terminal's view of a run: the header, the verdict, the per-joint torque table, the
+//! tracking, joint-limit and stroke lines, and the warnings (on standard error).
+
+use super::run::DrawRun;
+use scriber::task::redundancy::worst_joint_limit_margin;
+
+/// Prints `run` as the tables `scriber draw` shows.
+pub fn print_summary(run: &DrawRun) {
+    let (scenario, summary) = (run.scenario, &run.summary);
+    let task = &scenario.task;
+    println!(
+        "scriber draw: {} on {} | {} samples over {:.1} s | solver {} | {} torques | {:.1} N into the wall",
+        scenario.name,
+        summary.robot,
+        summary.samples,
+        summary.duration,
+        task.integrator.name(),
+        if task.dynamics == scriber::task::simulate::Dynamics::Full {
+            "full-dynamics"
+        } else {
+            "quasi-static"
+        },
+        task.contact.force
+    );
+    for note in &scenario.notes {
+        println!("note: {note}");
+    }
+    println!();
+    for line in run.verdict_lines() {
+        println!("{line}");
+    }
+    println!();
+    println!(
+        "{:>5} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8} {:>10} {:>6}",
+        "joint", "max", "min", "mean", "rms", "peak |t|", "rated", "margin", "use"
+    );
+    let (mean, rms, peak) = (summary.torque.mean(), summary.torque.rms(), summary.torque.peak());
+    let (margin, usage) = (summary.torque_margin(), summary.torque_utilisation());
+    for (i, joint) in task.model.joints().iter().enumerate() {
+        let unit = joint.kind.effort_unit();
+        println!(
+            "{:>5} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>10.4} {:>8} {:>10} {:>6}  {unit}",
+            i + 1,
+            summary.torque.max[i],
+            summary.torque.min[i],
+            mean[i],
+            rms[i],
+            peak[i],
+            summary.rated[i].map_or("-".into(), |r| format!("{r:.1}")),
+            margin[i].map_or("-".into(), |m| format!("{m:.3}")),
+            usage[i].map_or("-".into(), |u| format!("{:.1}%", u * 100.0)),
+        );
+    }
+    println!();
+    let closure = if summary.closed_path {
+        format!("shape closure {:.4} mm", summary.closure_error * 1e3)
+    } else {
+        "open drawing".to_string()
+    };
+    println!(
+        "tracking: max error {:.4} mm (t = {:.2} s), {closure}, end error {:.4} mm, orientation drift {:.4} deg",
+        summary.max_tracking_error * 1e3,
+        summary.max_tracking_error_time,
+        summary.end_error * 1e3,
+        summary.max_orientation_error.to_degrees()
+    );
+    if let Some((joint, margin)) = worst_joint_limit_margin(&task.model, summary) {
+        let unit = task.model.joints()[joint - 1].kind.position_unit();
+        println!(
+            "joint limits: worst margin {margin:.4} {unit} (joint {joint}; negative: a limit was crossed)"
+        );
+    }
+    if summary.strokes > 1 || summary.pen_up_travel > 0.0 {
+        println!(
+            "strokes: {} drawn, pen-up travel {:.1} mm ({:.1} mm in file order)",
+            summary.strokes,
+            summary.pen_up_travel * 1e3,
+            summary.file_order_travel * 1e3
+        );
+    }
+    print_warnings(run);
+}
+
+/// Prints every warning of `run` on standard error, `warning: ` before each.
+pub fn print_warnings(run: &DrawRun) {
+    for w in &run.summary.all_warnings() {
+        eprintln!("warning: {w}");
+    }
+}
