@@ -316,6 +316,39 @@ impl ScenarioError {
 }
 
 impl Error {
+    /// This error with its key placed under the scenario section `section`. Library routines
+    /// name the parameter they were given (`guess`, `durations`, `normal`, `shapes[2]`, or
+    /// nothing for the whole input); the scenario reader says which section of the file it
+    /// came from (`start.guess`, `timing.durations`, `wall.normal`, `drawing.shapes[2]`,
+    /// `drawing`). Other errors are returned as they are.
+    pub fn within(self, section: &str) -> Error {
+        let place = |key: String| match key.as_str() {
+            "" => section.to_string(),
+            _ if key.starts_with('[') => format!("{section}{key}"),
+            _ => format!("{section}.{key}"),
+        };
+        match self {
+            Error::InvalidScenario { field, problem } => Error::InvalidScenario {
+                field: place(field),
+                problem,
+            },
+            Error::Dimension {
+                what,
+                expected,
+                found,
+            } => Error::Dimension {
+                what: place(what),
+                expected,
+                found,
+            },
+            Error::Scenario(mut error) => {
+                error.key = place(std::mem::take(&mut error.key));
+                Error::Scenario(error)
+            }
+            other => other,
+        }
+    }
+
     /// The error `source` of a procedure run for the scenario key `key` (the inverse
     /// kinematics of `start.on_wall`, for example), kept as the source.
     pub fn at_key(key: impl Into<String>, source: Error) -> Error {

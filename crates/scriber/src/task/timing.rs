@@ -123,7 +123,7 @@ pub struct Schedule {
 
 fn bad(field: &str, problem: String) -> Error {
     Error::InvalidScenario {
-        field: format!("timing.{field}"),
+        field: field.to_string(),
         problem,
     }
 }
@@ -161,8 +161,8 @@ impl Timing {
     /// Times `path`, its pen-up moves as `travel` says.
     ///
     /// # Errors
-    /// As [`Timing::schedule`], and `timing.travel_speed`, `timing.travel_acceleration` or
-    /// `timing.travel_rate` when not a finite number > 0. Speeds, rates, durations and the
+    /// As [`Timing::schedule`], and `travel_speed`, `travel_acceleration` or
+    /// `travel_rate` when not a finite number > 0. Speeds, rates, durations and the
     /// number of samples are bounded ([`crate::limits`]): a run of more than
     /// [`MAX_TOTAL_SAMPLES`] samples or [`MAX_DURATION_S`] is refused before anything is
     /// sized from it.
@@ -507,7 +507,7 @@ mod tests {
             samples: vec![10],
         };
         let err = timing.schedule(&line(0.1)).unwrap_err().to_string();
-        assert!(err.contains("timing.durations"), "{err}");
+        assert!(err.starts_with("durations: "), "{err}");
     }
 
     fn problem(timing: Timing, path: &Path) -> String {
@@ -523,13 +523,13 @@ mod tests {
         };
         // 0.1 m at 1e-300 m/s would take 1e299 s: refused by the duration bound.
         let err = problem(speed(1e-300, 100.0), &line(0.1));
-        assert!(err.contains("timing.speed") && err.contains("86400 s"), "{err}");
+        assert!(err.starts_with("speed: ") && err.contains("86400 s"), "{err}");
         assert!(!err.contains("000000000000000"), "no 300-digit numbers: {err}");
         let err = problem(speed(0.01, 1e300), &line(0.1));
-        assert!(err.contains("timing.rate") && err.contains("100000 Hz"), "{err}");
+        assert!(err.starts_with("rate: ") && err.contains("100000 Hz"), "{err}");
         let err = problem(speed(11.0, 100.0), &line(0.1));
         assert!(
-            err.contains("timing.speed") && err.contains("at most 10 m/s"),
+            err.starts_with("speed: ") && err.contains("at most 10 m/s"),
             "{err}"
         );
         // Just inside: 10 m/s, 100 kHz.
@@ -549,7 +549,7 @@ mod tests {
         };
         let err = timing(100.5).unwrap_err().to_string();
         assert!(
-            err.contains("timing.rate") && err.contains("limit of 10000000 samples"),
+            err.starts_with("rate: ") && err.contains("limit of 10000000 samples"),
             "{err}"
         );
         let inside = timing(99.9).unwrap();
@@ -565,10 +565,7 @@ mod tests {
             samples,
         };
         let err = problem(per_segment(vec![usize::MAX]), &line(0.1));
-        assert!(
-            err.contains("timing.samples") && err.contains("10000000"),
-            "{err}"
-        );
+        assert!(err.starts_with("samples: ") && err.contains("10000000"), "{err}");
         assert!(per_segment(vec![10_000_000 - 1]).schedule(&line(0.1)).is_ok());
         let two = crate::task::drawing::Path::from_shapes(
             &[
@@ -587,7 +584,7 @@ mod tests {
         .unwrap();
         let err = problem(per_segment(vec![6_000_000]), &two);
         assert!(
-            err.contains("timing.samples") && err.contains("limit of 10000000"),
+            err.starts_with("samples: ") && err.contains("limit of 10000000"),
             "{err}"
         );
     }
@@ -599,10 +596,7 @@ mod tests {
             samples: vec![10],
         };
         let err = problem(timing(1e308), &line(0.1));
-        assert!(
-            err.contains("timing.durations") && err.contains("86400 s"),
-            "{err}"
-        );
+        assert!(err.starts_with("durations: ") && err.contains("86400 s"), "{err}");
         assert!(err.contains("1e308"), "{err}");
         assert!(timing(MAX_DURATION_S).schedule(&line(0.1)).is_ok());
         // A pen-up move at a crawl is refused by the same bound.
@@ -628,7 +622,7 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(
-            err.contains("timing.travel_speed") && err.contains("one day"),
+            err.starts_with("travel_speed: ") && err.contains("one day"),
             "{err}"
         );
     }

@@ -80,21 +80,21 @@ impl Path {
     /// [`CONNECT_TOLERANCE`]) continue a stroke, the others start a new one.
     ///
     /// # Errors
-    /// [`Error::InvalidScenario`] naming `drawing.shapes[i]` for a bad shape, or `drawing` for a
+    /// [`Error::InvalidScenario`] naming `shapes[i]` for a bad shape, or nothing (the whole drawing) for a
     /// drawing with no shape or no length.
     pub fn strokes_from_shapes(shapes: &[Shape], origin: Point2, scale: f64) -> Result<Vec<Vec<Segment>>> {
         let invalid = |field: &str, problem: String| Error::InvalidScenario {
             field: field.into(),
             problem,
         };
-        limits::check_range(scale, MIN_SCALE, MAX_SCALE, "").map_err(|p| invalid("drawing.scale", p))?;
+        limits::check_range(scale, MIN_SCALE, MAX_SCALE, "").map_err(|p| invalid("scale", p))?;
         for x in origin {
             limits::check_range(x, -MAX_COORDINATE_M, MAX_COORDINATE_M, " m")
-                .map_err(|p| invalid("drawing.origin", format!("each coordinate {p}")))?;
+                .map_err(|p| invalid("origin", format!("each coordinate {p}")))?;
         }
         if shapes.is_empty() || shapes.len() > MAX_SHAPES {
             return Err(invalid(
-                "drawing.shapes",
+                "shapes",
                 format!(
                     "expected from 1 to the limit of {MAX_SHAPES} shapes, got {}",
                     shapes.len()
@@ -104,12 +104,12 @@ impl Path {
         let mut strokes: Vec<Vec<Segment>> = Vec::new();
         let mut segment_count = 0usize;
         for (i, shape) in shapes.iter().enumerate() {
-            let field = format!("drawing.shapes[{i}]");
+            let field = format!("shapes[{i}]");
             for stroke in shape.strokes(&field)? {
                 segment_count += stroke.len();
                 if segment_count > MAX_SEGMENTS {
                     return Err(invalid(
-                        "drawing",
+                        "",
                         format!("has more than the limit of {MAX_SEGMENTS} segments (by {field})"),
                     ));
                 }
@@ -132,7 +132,7 @@ impl Path {
         }
         if strokes.is_empty() {
             return Err(Error::InvalidScenario {
-                field: "drawing".into(),
+                field: String::new(),
                 problem: "the drawing has no length".into(),
             });
         }
@@ -144,7 +144,7 @@ impl Path {
     /// in the order `moves` asks for.
     ///
     /// # Errors
-    /// As [`Path::strokes_from_shapes`]; `drawing.clearance` if the clearance is not a
+    /// As [`Path::strokes_from_shapes`]; `clearance` if the clearance is not a
     /// finite number > 0.
     pub fn plan(shapes: &[Shape], origin: Point2, scale: f64, moves: &PenUpMoves) -> Result<Path> {
         let strokes = Path::strokes_from_shapes(shapes, origin, scale)?;
@@ -156,10 +156,10 @@ impl Path {
     /// the path begins with a pen-up move from there.
     ///
     /// # Errors
-    /// `drawing.clearance` if the clearance is not a finite number > 0; `drawing` if there is
+    /// `clearance` if the clearance is not a finite number > 0; the whole drawing if there is
     /// no stroke.
     pub fn from_strokes(strokes: Vec<Vec<Segment>>, moves: &PenUpMoves) -> Result<Path> {
-        positive("drawing.clearance".into(), moves.clearance, "the clearance")?;
+        positive("clearance".into(), moves.clearance, "the clearance")?;
         // Three pen-up segments join two strokes (and may lead to the first).
         let segment_count = strokes
             .iter()
@@ -167,7 +167,7 @@ impl Path {
             .fold(0usize, usize::saturating_add);
         if strokes.len() > MAX_STROKES || segment_count > MAX_SEGMENTS {
             return Err(Error::InvalidScenario {
-                field: "drawing".into(),
+                field: String::new(),
                 problem: format!(
                     "has {} strokes and {segment_count} segments with its pen-up moves, more than the limit of \
                      {MAX_STROKES} strokes or {MAX_SEGMENTS} segments",
@@ -177,7 +177,7 @@ impl Path {
         }
         if strokes.iter().all(Vec::is_empty) {
             return Err(Error::InvalidScenario {
-                field: "drawing".into(),
+                field: String::new(),
                 problem: "the drawing has no length".into(),
             });
         }

@@ -303,7 +303,7 @@ impl Shape {
 
     /// The shape's segments, in drawing coordinates, as one sequence (several strokes of an
     /// `svg` or `text` shape are concatenated). `field` names the shape in errors
-    /// (e.g. `drawing.shapes[2]`).
+    /// (e.g. `shapes[2]`; the scenario reader places it in the file, `drawing.shapes[2]`).
     ///
     /// # Errors
     /// [`Error::InvalidScenario`] for a non-positive radius or size, fewer than 2 points,
@@ -511,7 +511,7 @@ pub(super) fn check_placed_size(strokes: &[Vec<Segment>], scale: f64) -> Result<
         return Ok(());
     };
     Err(Error::InvalidScenario {
-        field: "drawing".into(),
+        field: String::new(),
         problem,
     })
 }

@@ -37,7 +37,7 @@ pub(super) fn drawing_strokes(drawing: &DrawingFile, base: &FsPath) -> Result<Ve
     };
     let origin = drawing.origin.unwrap_or([0.0, 0.0]);
     let scale = drawing.scale.unwrap_or(1.0);
-    Path::strokes_from_shapes(&shapes, origin, scale)
+    Path::strokes_from_shapes(&shapes, origin, scale).map_err(|e| e.within("drawing"))
 }
 
 /// The strokes joined by pen-up moves in the order `drawing.order` asks for.
@@ -67,4 +67,5 @@ pub(super) fn drawing_path(
             start,
         },
     )
+    .map_err(|e| e.within("drawing"))
 }

@@ -51,7 +51,7 @@ pub(super) fn start_and_wall(
         let point = wall
             .point
             .ok_or_else(|| invalid("wall.point", "is needed with start.on_wall = true"))?;
-        let wall = Wall::new(Vec3::from(point), normal, up)?;
+        let wall = Wall::new(Vec3::from(point), normal, up).map_err(|e| e.within("wall"))?;
         wall_faces_base(model, &wall, true)?;
         // Before the inverse kinematics, whose failure would say less.
         crate::task::wall::reach::check_reach_of_strokes(model, &wall, strokes)?;
@@ -64,13 +64,14 @@ pub(super) fn start_and_wall(
         match wall.point {
             // The wall through the start pen tip, drawing origin placed so the drawing starts there.
             None => {
-                let probe = Wall::new(tip, normal, up)?;
-                let wall = Wall::new(tip - probe.direction_to_base(first_point), normal, up)?;
+                let probe = Wall::new(tip, normal, up).map_err(|e| e.within("wall"))?;
+                let wall = Wall::new(tip - probe.direction_to_base(first_point), normal, up)
+                    .map_err(|e| e.within("wall"))?;
                 wall_faces_base(model, &wall, false)?;
                 Ok((q, wall, PenStart::FirstStroke))
             }
             Some(point) => {
-                let wall = Wall::new(Vec3::from(point), normal, up)?;
+                let wall = Wall::new(Vec3::from(point), normal, up).map_err(|e| e.within("wall"))?;
                 wall_faces_base(model, &wall, true)?;
                 let pen_start = pen_start_on_wall(&wall, &tip, first_point, notes)?;
                 Ok((q, wall, pen_start))
@@ -152,8 +153,8 @@ pub(super) fn start_on_wall(
         position: wall.to_base(first_point),
         tool_axis: -wall.normal,
     };
-    let q =
-        ik::solve_position_and_axis(model, &target, &guess).map_err(|e| Error::at_key("start.on_wall", e))?;
+    let q = ik::solve_position_and_axis(model, &target, &guess)
+        .map_err(|e| Error::at_key("start.on_wall", e.within("start")))?;
     notes.push(format!(
         "start joints solved by inverse kinematics: [{}] deg",
         q.iter()

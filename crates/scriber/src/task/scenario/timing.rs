@@ -91,15 +91,18 @@ pub(super) fn timing(t: &TimingFile, path: &Path) -> Result<Schedule> {
         rate: t.travel_rate,
     };
     // The timing names its lists; the file may have given one value for every segment.
-    timing.schedule_with_travel(path, &travel).map_err(|e| match e {
-        Error::InvalidScenario { field, problem } => {
-            let field = match field.as_str() {
-                "timing.durations" if t.durations.is_none() => "timing.segment_duration".to_string(),
-                "timing.samples" if t.samples.is_none() => "timing.samples_per_segment".to_string(),
-                _ => field,
-            };
-            Error::InvalidScenario { field, problem }
+    timing.schedule_with_travel(path, &travel).map_err(|e| {
+        match e {
+            Error::InvalidScenario { field, problem } => {
+                let field = match field.as_str() {
+                    "durations" if t.durations.is_none() => "segment_duration".to_string(),
+                    "samples" if t.samples.is_none() => "samples_per_segment".to_string(),
+                    _ => field,
+                };
+                Error::InvalidScenario { field, problem }
+            }
+            other => other,
         }
-        other => other,
+        .within("timing")
     })
 }

@@ -35,7 +35,7 @@ impl Wall {
     /// [`Error::InvalidScenario`] when `normal` is zero or `up` is (nearly) parallel to it.
     pub fn new(point: Vec3, normal: Vec3, up: Vec3) -> Result<Wall> {
         let bad = |field: &str, problem: &str| Error::InvalidScenario {
-            field: format!("wall.{field}"),
+            field: field.to_string(),
             problem: problem.into(),
         };
         for (field, vector) in [("point", &point), ("normal", &normal), ("up", &up)] {
