@@ -74,6 +74,17 @@ pub enum Error {
         /// What is wrong or was expected.
         problem: String,
     },
+    /// A URDF file's tip link (the `tip` a scenario or `--tip` asks for) is not a link of the
+    /// file, or has no movable joint above it: the tip is at fault, not the file.
+    #[error("{source_name}: tip `{tip}`: {problem}")]
+    UrdfTip {
+        /// Path of the file.
+        source_name: String,
+        /// The tip link asked for.
+        tip: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// A name that is neither a built-in robot nor an existing file.
     #[error("unknown robot `{name}`: expected a built-in name ({known}) or the path of a robot file")]
     UnknownRobot {

@@ -151,6 +151,14 @@ impl Compiler<'_> {
         }
     }
 
+    fn tip_error(&self, tip: &str, problem: impl Into<String>) -> Error {
+        Error::UrdfTip {
+            source_name: self.source_name.to_string(),
+            tip: tip.to_string(),
+            problem: problem.into(),
+        }
+    }
+
     fn joint_error(&self, joint: &urdf_rs::Joint, attribute: &str, problem: impl Into<String>) -> Error {
         self.error(format!("joint `{}`", joint.name), Some(attribute), problem)
     }
@@ -318,9 +326,8 @@ impl Compiler<'_> {
             Some(name) => *link_index.get(name).ok_or_else(|| {
                 let mut names: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
                 names.sort_unstable();
-                self.error(
-                    format!("tip `{name}`"),
-                    None,
+                self.tip_error(
+                    name,
                     format!("is not a link of the file (links: {})", names.join(", ")),
                 )
             })?,
@@ -441,9 +448,8 @@ impl Compiler<'_> {
             });
         }
         if joints.is_empty() {
-            return Err(self.error(
-                format!("tip `{}`", robot.links[tip_link].name),
-                None,
+            return Err(self.tip_error(
+                &robot.links[tip_link].name,
                 "has no movable joint between it and the root link",
             ));
         }

@@ -34,7 +34,7 @@ pub(super) fn robot(file: &ScenarioFile, base: &FsPath) -> Result<Model> {
             problem,
         } => invalid("tip", problem),
         // A tip that is not a link of the URDF: the `tip` key is at fault.
-        Error::InvalidUrdf { ref element, .. } if element.starts_with("tip ") => {
+        Error::UrdfTip { .. } => {
             Error::in_named_file("tip", format!("{:?}", file.tip.as_deref().unwrap_or_default()), e)
         }
         // The robot file's own error, under the key that names it.
