@@ -14,10 +14,10 @@ use super::chart::axis::{bounds, equal_ranges, nice_ticks, Axis, Ticks};
 use super::chart::legend::{legend_box_px, legend_hits, segment_hits_rect, LEGEND_CLEAR, LEGEND_INSET};
 use super::chart::lines::{dashes, draw_polyline};
 use super::chart::style::{
-    bold_font, ensure_fonts, fitting_size, text_style, AXIS_DESC_SIZE, LEGEND_SIZE, MAIN_COLOR, MAJOR_GRID,
-    MINOR_GRID, TEXT_COLOR, TICK_SIZE, TITLE_SIZE,
+    ensure_fonts, text_style, AXIS_DESC_SIZE, LEGEND_SIZE, MAIN_COLOR, MAJOR_GRID, MINOR_GRID, TEXT_COLOR,
+    TICK_SIZE,
 };
-use super::chart::{write_both, DrawResult, Figure};
+use super::chart::{titled_page, write_both, DrawResult, Figure};
 use crate::output::decimate::thin_path;
 
 /// The shape drawn on the wall, ideal against actual.
@@ -137,10 +137,7 @@ fn draw_shape<DB: DrawingBackend>(
     fig: &ShapeFigure,
     raster: bool,
 ) -> DrawResult<DB> {
-    root.fill(&WHITE)?;
-    let root = root.margin(6, 6, 10, 10);
-    let title_size = fitting_size(&fig.title, TITLE_SIZE, root.dim_in_pixel().0);
-    let body = root.titled(&fig.title, bold_font(title_size).color(&TEXT_COLOR))?;
+    let body = titled_page(root, &fig.title)?;
 
     let tick_style = text_style(TICK_SIZE, TEXT_COLOR);
     let builder = |x: (f64, f64), y: (f64, f64), yw: u32| {

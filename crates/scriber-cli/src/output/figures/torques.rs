@@ -16,9 +16,8 @@ use super::chart::lines::draw_polyline;
 use super::chart::style::{
     bold_font, ensure_fonts, fitting_size, font, text_style, AXIS_DESC_SIZE, CAPTION_SIZE, LEGEND_SIZE,
     MAIN_COLOR, MAJOR_GRID, MINOR_GRID, NOTE_COLOR, NOTE_SIZE, OTHER_COLORS, TEXT_COLOR, TICK_SIZE,
-    TITLE_SIZE,
 };
-use super::chart::{write_both, DrawResult, Figure};
+use super::chart::{titled_page, write_both, DrawResult, Figure};
 use crate::output::decimate::{min_max_runs, thin_run};
 
 /// One line series drawn in every joint panel (e.g. "total", "gravity",
@@ -310,10 +309,7 @@ fn draw_torques<DB: DrawingBackend>(
     fig: &TorqueFigure,
     raster: bool,
 ) -> DrawResult<DB> {
-    root.fill(&WHITE)?;
-    let root = root.margin(6, 6, 10, 10);
-    let title_size = fitting_size(&fig.title, TITLE_SIZE, root.dim_in_pixel().0);
-    let body = root.titled(&fig.title, bold_font(title_size).color(&TEXT_COLOR))?;
+    let body = titled_page(root, &fig.title)?;
     let body = match &fig.note {
         Some(note) => {
             let (top, rest) = body.split_vertically(30);

@@ -33,6 +33,18 @@ pub trait Figure {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, raster: bool) -> DrawResult<DB>;
 }
 
+/// The page every figure starts from: white, inside the figures' margins, with `title` in
+/// bold at the top (smaller when it would not fit the width); the area below the title.
+pub fn titled_page<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+) -> Result<DrawingArea<DB, Shift>, DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let root = root.margin(6, 6, 10, 10);
+    let title_size = style::fitting_size(title, style::TITLE_SIZE, root.dim_in_pixel().0);
+    root.titled(title, style::bold_font(title_size).color(&style::TEXT_COLOR))
+}
+
 /// Renders a figure to SVG and PNG temporary files beside the destinations,
 /// then renames both into place.
 pub fn write_both(svg_path: &Path, png_path: &Path, size: (u32, u32), fig: &impl Figure) -> Result<()> {
