@@ -6,15 +6,19 @@
 //!
 //! The crate is split the way the physics is:
 //!
-//! - [`spatial`]: rigid transforms and rigid-body inertias.
+//! - [`math`]: the numeric types (`Vec3`, `Jacobian`, `Wrench`, wall points `Point2`, ...).
+//! - [`spatial`]: rigid transforms, rigid-body inertias, rotation vectors and angles.
 //! - [`model`]: the immutable robot [`Model`] (a chain of joint placements, joint axes and
 //!   body inertials), built from DH tables ([`model::dh`]), URDF files ([`model::urdf`]) or robot files
 //!   ([`model::robot_file`]), and the built-in [`model::catalog`]; [`Data`] holds every
 //!   scratch buffer and result, sized once from a model.
 //! - [`algorithm`]: one algorithm a file: forward kinematics, Jacobian, gravity torque,
-//!   recursive Newton-Euler, composite rigid body mass matrix, static torque, manipulability.
-//! - [`task`]: drawings on a wall, timing, inverse kinematics along a path, the drawing
-//!   simulation and its summary.
+//!   recursive Newton-Euler, composite rigid body mass matrix, static torque, manipulability;
+//!   and [`algorithm::compare`], which runs them on two models of one arm.
+//! - [`task`]: the drawing task, in folders that follow a run's data flow: the drawing, the
+//!   wall, the timing, inverse kinematics, the simulation, its outcome (summary, warnings,
+//!   verdict) and the scenario file that sets it all up.
+//! - [`limits`]: every bound on input, with its reason; [`io`]: bounded file reading.
 //! - [`error`]: the [`Error`] every function returns, with one structured error per area
 //!   (reading files, TOML, robot files, scenarios) chained by `source()`;
 //!   [`toml_location`] finds a key path's line and column in a TOML file for them.

@@ -1,4 +1,4 @@
-//! Denavit-Hartenberg descriptions and their compilation into a [`Model`].
+//! Denavit-Hartenberg descriptions and their compilation into a [`Model`](super::Model).
 //!
 //! Standard DH (`convention = "standard"`):
 //! `A_i = Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)`; prismatic: `Tz(d_i + q_i)`.
@@ -113,7 +113,7 @@ pub struct DhRobot {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tool: Option<DhTool>,
     /// Radius of each link's capsule for the wall clearance check, m, one a joint (see
-    /// [`Model::link_radii`]); missing: the default radius.
+    /// [`Model::link_radii`](super::Model::link_radii)); missing: the default radius.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub link_radii: Option<Vec<f64>>,
 }

@@ -31,7 +31,7 @@ impl JointKind {
     }
 }
 
-/// One joint of a [`Model`].
+/// One joint of a [`Model`](super::Model).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joint {
     /// A name for messages and tables (`joint 1`, or the URDF joint name).

@@ -6,7 +6,7 @@ use crate::spatial::Transform;
 use nalgebra::Rotation3;
 use serde::Serialize;
 
-/// How [`compare`] samples joint positions.
+/// How [`compare`](super::compare) samples joint positions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct CompareOptions {
     /// Random joint positions to compare at (at least 2).
@@ -24,7 +24,7 @@ impl Default for CompareOptions {
     }
 }
 
-/// Everything [`compare`] found. Lengths in m, angles in rad, masses in kg, inertias in
+/// Everything [`compare`](super::compare) found. Lengths in m, angles in rad, masses in kg, inertias in
 /// kg m^2; joints and bodies are numbered from 1.
 #[derive(Debug, Clone, Serialize)]
 pub struct Comparison {

@@ -121,7 +121,7 @@ impl DampedSolve {
 
     /// Solves `J qd = xd` and adds the null-space motion of `z`:
     /// `qd = J^+ xd + (I - J^+ J) z`, computed as `J^+ (xd - J z) + z` (one solve; see
-    /// [`redundancy`](super::redundancy)). With `z = 0` it is [`DampedSolve::solve`].
+    /// [`redundancy`](crate::task::redundancy)). With `z = 0` it is [`DampedSolve::solve`].
     pub fn solve_with_null_space(
         &self,
         jacobian: &Jacobian,

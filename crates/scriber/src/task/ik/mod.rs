@@ -16,7 +16,7 @@ pub use crate::spatial::rotation::orientation_error;
 use crate::task::redundancy::NullSpace;
 use nalgebra::Vector6;
 
-mod damped;
+pub mod damped;
 
 pub use damped::{DampedSolve, SolveInfo, SolveScratch};
 

@@ -2,7 +2,7 @@
 //!
 //! **Motion.** The TCP follows the ideal path `x(t)` (timed by a [`Schedule`]) with its
 //! orientation held at the start orientation, by resolved-rate control: at each sample
-//! `qd = J(q)^+ xd`, with `J^+` the damped least-squares inverse of [`DampedSolve`]
+//! `qd = J(q)^+ xd`, with `J^+` the damped least-squares inverse of [`DampedSolve`](crate::task::ik::DampedSolve)
 //! (minimum norm at a singularity), and
 //! - [`Integrator::Euler`]: `xd = [v(t); 0]`, `q += qd dt` (open loop, the report's);
 //! - [`Integrator::ClosedLoop`]: `xd = [v(t) + kp (x(t) - p(q)); ko e_R]`, `e_R` the
@@ -14,7 +14,7 @@
 //! (see [`redundancy`](super::redundancy)); the rate is then `J^+ xd + (I - J^+ J) z`.
 //!
 //! Joint positions are not clamped to their limits: a sample outside a joint's range is
-//! recorded as a [`ViolationKind::PositionLimit`] naming the joint, time and segment (and
+//! recorded as a [`ViolationKind::PositionLimit`](crate::task::summary::ViolationKind::PositionLimit) naming the joint, time and segment (and
 //! fails `scriber draw --strict`), so the numbers stay those of the motion the task asks.
 //! **Pen-up moves.** Between strokes the ideal path leaves the wall along its normal
 //! ([`Segment::PenUp`](super::drawing::Segment::PenUp)); the TCP follows it in 3-D the same
@@ -49,11 +49,11 @@
 //! rates need the next sample's joints. Memory does not grow with the number of samples.
 //!
 //! **Spikes.** Joint speed and acceleration spikes are found and explained as the samples
-//! pass, see [`spike`](super::spike).
+//! pass, see [`spike`].
 
 //!
-//! Where things are: [`task`] holds the [`Task`] and [`Sample`] types, this file the loop,
-//! [`stencil`] the derivative weights, [`spike`] the spike detector; the statistics are added
+//! Where things are: `task.rs` holds the [`Task`] and [`Sample`] types, this file the loop,
+//! `stencil.rs` the derivative weights, [`spike`] the spike detector; the statistics are added
 //! up by [`Summary`]'s accumulation ([`crate::task::outcome`]).
 
 use crate::algorithm::{self, gravity_from_kinematics, jacobian_from_kinematics, joint_placements};
