@@ -7,7 +7,7 @@
 //! every point of the true curve near a chord) to
 //! `tolerance + 3 * ARC_AS_CUBICS * largest arc radius + F32 * width + sampling sag`:
 //! the chord tolerance under test; usvg's cubic arcs stray up to `2.8e-4 r` from the true
-//! arcs (see `tests/svg.rs`), once directly and, through the bounding box of those cubics
+//! arcs (see `drawing/svg.rs`), once directly and, through the bounding box of those cubics
 //! (which sets scale and centre), at most twice more; `f32` round-off in usvg; and the
 //! reference's own chords, which the script checks sag under `1e-7` m.
 

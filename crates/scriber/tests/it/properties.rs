@@ -4,8 +4,8 @@
 //!
 //! # Tolerances
 //!
-//! As in `physics.rs`, each tolerance is `factor * scale` with `scale` a bound on the size
-//! of the quantities compared, from the robot's own dimensions:
+//! As in the physics checks (`common/physics.rs`), each tolerance is `factor * scale` with
+//! `scale` a bound on the size of the quantities compared, from the robot's own dimensions:
 //!
 //! - Identities between exact algorithms (`rnea = M qdd + nle - J^T F`, `g = rnea(q, 0, 0)`,
 //!   `static_torque = g - J^T F = rnea(q, 0, 0, F)`, `M = M^T`) hold to the round-off of a few dozen operations a joint, `~1e-14 scale`;
@@ -19,7 +19,7 @@
 //!   difference in time with step [`H`]: `T` is quadratic in the trajectory, each time
 //!   derivative brings at most `2 w_max`, so the truncation is `H^2/6 (2 w)^3 T_max` and
 //!   the cancellation `~eps T_max / H`; both below `FINITE_DIFFERENCE (1 + 2 w)^3 T_max`
-//!   with `T_max = inertia speed^2 / 2` (as in `physics.rs`). A missing Coriolis or
+//!   with `T_max = inertia speed^2 / 2` (as in `algorithm/rnea.rs`). A missing Coriolis or
 //!   gyroscopic term is off by `~T_max w`.
 //! - Random drawings: the tolerance is the run's own `tracking_tolerance` (the solver's
 //!   default, 1 mm). Why it holds with margin: each step of length `dt` follows the path's
@@ -30,9 +30,7 @@
 //!   `k = 5/s`, that is 0.25 mm, a quarter of the tolerance. A wrong rate, sign or frame
 //!   leaves the path by centimetres.
 
-mod common;
-
-use common::strategies::{robot_and_state, robot_and_trajectory, small_shape, State};
+use crate::common::strategies::{robot_and_state, robot_and_trajectory, small_shape, State};
 use proptest::prelude::*;
 use scriber::algorithm;
 use scriber::math::{Mat3, VecN};
@@ -61,7 +59,7 @@ fn scales(robot: &DhRobot, model: &Model) -> Scales {
         .iter()
         .filter(|j| j.kind == JointKind::Prismatic)
         .count() as f64
-        * common::strategies::PRISMATIC_RANGE;
+        * crate::common::strategies::PRISMATIC_RANGE;
     let com = robot
         .joints
         .iter()

@@ -1,7 +1,7 @@
 //! The founding report's scenario, corrected: its max / min / mean joint torques pinned to
 //! the four decimals `docs/report.md` and the README print (a change to the kinematics,
 //! dynamics, path, timing or integrator that moves them fails here). The values themselves
-//! rest on the Pinocchio-matched kernels (`tests/reference.rs`) and on `tau_1 = 5 N y_tip`,
+//! rest on the Pinocchio-matched kernels (`model/reference.rs`) and on `tau_1 = 5 N y_tip`,
 //! checked independently below.
 
 use scriber::task::scenario::Scenario;

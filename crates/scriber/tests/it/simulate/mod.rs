@@ -1,0 +1,4 @@
+//! Runs: full dynamics and RK4 at one consistent state, and speed and acceleration spikes.
+
+mod dynamics;
+mod spikes;
