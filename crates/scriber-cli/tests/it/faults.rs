@@ -6,16 +6,12 @@
 //! The disk tests mount a small tmpfs, which needs root on Linux; elsewhere they say why they
 //! are skipped and return.
 
-use assert_cmd::Command;
+use crate::common::scriber;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Output, Stdio};
 use std::time::{Duration, Instant};
 use tempfile::TempDir;
-
-fn scriber() -> Command {
-    Command::cargo_bin("scriber").expect("the scriber binary is built")
-}
 
 fn temp_dir() -> TempDir {
     tempfile::Builder::new()

@@ -5,7 +5,7 @@
 use assert_cmd::Command;
 use std::collections::BTreeMap;
 
-const DOC: &str = include_str!("../../../docs/errors.md");
+const DOC: &str = include_str!("../../../../docs/errors.md");
 
 /// One `console` block: the files its section set before it, the arguments, the expected
 /// output and exit status.
