@@ -6,7 +6,7 @@ Usage: scripts/update-errors-doc.py [PATH-TO-scriber]   (default: target/debug/s
 Each ```toml file=NAME (or xml, svg) block sets a file for the examples that follow it in its section
 (## heading); each ```console block runs its `$ scriber ...` line in a fresh folder holding
 those files, and its output and exit status are written back under it. The test
-crates/scriber-cli/tests/errors_doc.rs checks the same, so run this after changing a message.
+crates/scriber-cli/tests/it/errors_doc.rs checks the same, so run this after changing a message.
 """
 import os
 import re

@@ -8,7 +8,7 @@ documented rule: scale uniformly so the exact bounding box of the geometry has t
 width, put the box's centre at `center`, flip y (SVG y points down, the wall's up points up).
 
 The output JSON (one file per drawing, in crates/scriber/tests/data/svg/) is what
-crates/scriber/tests/svg_reference.rs compares scriber's strokes with, so tests need no
+crates/scriber/tests/it/drawing/svg_reference.rs compares scriber's strokes with, so tests need no
 Python. Regenerate with:
 
     python3 -m venv /tmp/venv && /tmp/venv/bin/pip install -r scripts/svg-reference/requirements.txt

@@ -49,7 +49,7 @@ pub struct NullSpace {
 
 impl Default for NullSpace {
     fn default() -> Self {
-        // Measured on a Panda at a whiteboard (tests/redundancy.rs): gain 3 moves the joints
+        // Measured on a Panda at a whiteboard (tests/it/redundancy.rs): gain 3 moves the joints
         // at most ~0.1 rad/s more than the task does, and a posture weight of a tenth of the
         // limit weight lets a start near a limit move away from it.
         NullSpace {
