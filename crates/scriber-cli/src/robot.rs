@@ -103,6 +103,7 @@ fn show(model: &Model) -> Result<ExitCode> {
     if model.description().is_none() {
         show_joints(model);
     }
+    show_tcp(model);
     println!();
     println!("Limits and ratings");
     println!(
@@ -135,6 +136,26 @@ fn show(model: &Model) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
+/// Where the TCP is in the frame the robot ends in, turned how, and where the pen points.
+fn show_tcp(model: &Model) {
+    let tcp = model.joint_from_tcp();
+    let (roll, pitch, yaw) = nalgebra::Rotation3::from_matrix_unchecked(tcp.rotation).euler_angles();
+    let z = tcp.rotation.column(2);
+    let t = tcp.translation;
+    println!();
+    println!(
+        "TCP in the last joint's frame: xyz ({:.5}, {:.5}, {:.5}) m, rpy ({:.4}, {:.4}, {:.4}) rad",
+        t.x, t.y, t.z, roll, pitch, yaw
+    );
+    println!(
+        "  its z axis (the pen) points along ({:.3}, {:.3}, {:.3}): {:.1} deg from the last joint's axis",
+        z.x,
+        z.y,
+        z.z,
+        model.pen_tilt().to_degrees()
+    );
+}
+
 /// Joints and bodies of a model without a DH table (a URDF): names, kinds, axes, masses.
 fn show_joints(model: &Model) {
     println!();
@@ -161,13 +182,6 @@ fn show_joints(model: &Model) {
             format!("({:.5}, {:.5}, {:.5})", body.com.x, body.com.y, body.com.z)
         );
     }
-    let tcp = model.joint_from_tcp();
-    let t = tcp.translation;
-    println!();
-    println!(
-        "TCP in the last joint frame: xyz ({:.5}, {:.5}, {:.5}) m",
-        t.x, t.y, t.z
-    );
 }
 
 fn compare(args: &crate::cli::CompareArgs) -> Result<ExitCode> {

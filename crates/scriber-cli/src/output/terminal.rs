@@ -66,9 +66,14 @@ pub fn print_summary(run: &DrawRun) {
     );
     if let Some((joint, margin)) = worst_joint_limit_margin(&task.model, summary) {
         let unit = task.model.joints()[joint - 1].kind.position_unit();
-        println!(
-            "joint limits: worst margin {margin:.4} {unit} (joint {joint}; negative: a limit was crossed)"
-        );
+        if margin < 0.0 {
+            println!(
+                "joint limits: CROSSED: joint {joint} goes {:.4} {unit} past its limit (see the violations)",
+                -margin
+            );
+        } else {
+            println!("joint limits: worst margin {margin:.4} {unit} (joint {joint}), none crossed");
+        }
     }
     if summary.strokes > 1 || summary.pen_up_travel > 0.0 {
         println!(

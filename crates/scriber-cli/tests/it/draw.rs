@@ -213,6 +213,12 @@ fn strict_exits_1_on_a_joint_limit_and_the_null_space_term_avoids_it() {
     );
     let margins = key(&summary, "joint_limit_margin").as_array().expect("a list");
     assert!(margins[6].as_f64().expect("a margin") < 0.0, "{margins:?}");
+    // The line says "crossed" when, and only when, a limit was.
+    let crossed = stdout_of(&strict.output);
+    assert!(
+        crossed.contains("joint limits: CROSSED: joint 7 goes "),
+        "{crossed}"
+    );
 
     let kept = draw_run(&[&path_arg(&near_limit), "--strict", "--no-plots"]);
     assert_success(&kept.output);
@@ -224,7 +230,12 @@ fn strict_exits_1_on_a_joint_limit_and_the_null_space_term_avoids_it() {
         margins.iter().all(|m| m.as_f64().expect("a margin") > 0.0),
         "{margins:?}"
     );
-    assert!(stdout_of(&kept.output).contains("joint limits: worst margin"));
+    let kept_text = stdout_of(&kept.output);
+    assert!(kept_text.contains("joint limits: worst margin"), "{kept_text}");
+    assert!(
+        kept_text.contains("none crossed") && !kept_text.contains("CROSSED"),
+        "{kept_text}"
+    );
 }
 
 #[test]

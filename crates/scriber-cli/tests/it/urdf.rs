@@ -96,3 +96,55 @@ fn urdf_input_errors_name_the_tip_file_and_key() {
         .arg(dir.path().join("out")));
     assert_input_error(&output, &["bad-tool.toml", "tool", "mass"]);
 }
+
+/// `robot show` prints the TCP's placement with its rotation and where the pen points: along
+/// the last joint's axis for the UR5's flange `tool0`, sideways for an end-effector frame
+/// turned by `rpy = pi pi/2 0` on it (the Kinova's), with the angle; and it says which tip
+/// it took when none is given.
+#[test]
+fn robot_show_prints_the_tcp_rotation_and_where_the_pen_points() {
+    let dir = temp_dir();
+    let urdf = std::fs::read_to_string(examples_dir().join("urdf/ur5_robot.urdf")).unwrap();
+    let turned = urdf.replace(
+        "</robot>",
+        r#"<link name="end_effector"/>
+  <joint name="tool0-end_effector" type="fixed">
+    <parent link="tool0"/><child link="end_effector"/>
+    <origin xyz="0 0 0" rpy="3.141592653589793 1.5707963267948966 0"/>
+  </joint>
+</robot>"#,
+    );
+    let path = dir.path().join("turned.urdf");
+    std::fs::write(&path, turned).unwrap();
+    let show = |tip: Option<&str>| {
+        let mut command = scriber();
+        command.args(["robot", "show", &path_arg(&path)]);
+        if let Some(tip) = tip {
+            command.args(["--tip", tip]);
+        }
+        let output = run(&mut command);
+        assert_success(&output);
+        stdout_of(&output)
+    };
+    let flange = show(Some("tool0"));
+    assert!(
+        flange.contains("TCP in the last joint's frame: xyz (0.00000, 0.00000, 0.08230) m, rpy (0.0000, "),
+        "{flange}"
+    );
+    assert!(flange.contains("0.0 deg from the last joint's axis"), "{flange}");
+    let sideways = show(Some("end_effector"));
+    assert!(
+        sideways.contains("rpy (3.1416, 1.5708, 0.0000) rad"),
+        "{sideways}"
+    );
+    assert!(
+        sideways.contains("90.0 deg from the last joint's axis"),
+        "{sideways}"
+    );
+    // No tip: the child of the last movable joint of the longest chain, named with the reason.
+    let default = show(None);
+    assert!(
+        default.contains("no tip given: the TCP is link `wrist_3_link`"),
+        "{default}"
+    );
+}

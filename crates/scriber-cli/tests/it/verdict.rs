@@ -3,7 +3,7 @@
 
 use crate::common::{
     assert_input_error, assert_no_panic, assert_success, close, draw_run, fixture, key, numbers, path_arg,
-    report_run, stderr_of, stdout_of, temp_dir,
+    report_run, run, scriber, stderr_of, stdout_of, temp_dir,
 };
 use serde_json::{Map, Value};
 use tempfile::TempDir;
@@ -62,8 +62,10 @@ fn summary_json_and_the_printed_summary_open_with_the_verdict() {
     let verdict_at = stdout.find("verdict: FEASIBLE").expect("a printed verdict");
     let table_at = stdout.find("joint        max").expect("the table");
     assert!(verdict_at < table_at, "{stdout}");
+    // Printed rounded down to a millinewton, so that it holds as printed.
+    let printed = (smallest.0 * 1e3).floor() / 1e3;
     assert!(
-        stdout.contains(&format!("force headroom: up to {:.3} N", smallest.0)),
+        stdout.contains(&format!("force headroom: up to {printed:.3} N")),
         "{stdout}"
     );
     assert!(stdout.contains("closest link to the wall: link "), "{stdout}");
@@ -146,4 +148,168 @@ fn a_drawing_out_of_reach_fails_before_the_run_naming_the_stroke_and_point() {
         &["far.toml", "out of reach", "stroke 1", "segment 1", "mm beyond"],
     );
     assert!(run.files.is_empty(), "{:?}", run.names());
+}
+
+/// Each broken limit's `worst` in `summary.json` (and its line) is the value furthest past
+/// the limit, recomputed here from every row of `trajectory.csv`. The report's arm with joint
+/// 3 held to `[1.562, 1.8]` rad leaves the range on both sides: below by at most 7.3 mrad
+/// (where the worst value is the *smallest*, 1.5547, not the largest in magnitude, the bug
+/// this pins) and above by up to 92 mrad; a UR3 crushing the wall breaks its ratings, where
+/// the worst torque is the largest in magnitude.
+#[test]
+fn the_worst_value_of_each_broken_limit_is_the_one_furthest_past_it() {
+    let dir = temp_dir();
+    let export = run(scriber().args(["robot", "export", "ur3-report"]));
+    assert_success(&export);
+    let mut arm: toml::Table = toml::from_str(&stdout_of(&export)).expect("a robot file");
+    let (lo, hi) = (1.562, 1.8);
+    let joints = arm["joints"].as_array_mut().expect("joints");
+    joints[2]["limits"] = toml::Value::from(vec![lo, hi]);
+    std::fs::write(dir.path().join("arm.toml"), toml::to_string(&arm).unwrap()).unwrap();
+    std::fs::write(dir.path().join("tight.toml"), "robot = \"arm.toml\"\n").unwrap();
+    let tight = draw_run(&[&path_arg(&dir.path().join("tight.toml"))]);
+    let crushing = draw_run(&[&path_arg(&fixture("crushing-ur3.toml"))]);
+    let mut checked = 0;
+    for (run, limits) in [(&tight, Some((lo, hi))), (&crushing, None)] {
+        assert_no_panic(&run.output);
+        let table = run.table();
+        let summary = run.summary();
+        for v in summary["violations"].as_array().expect("violations") {
+            let (kind, joint) = (v["kind"].as_str().unwrap(), v["joint"].as_u64().unwrap());
+            let worst = v["worst"].as_f64().unwrap();
+            let column = match kind {
+                "joint limit" => format!("q{joint}_rad"),
+                "velocity limit" => format!("qd{joint}_rad_s"),
+                "rated torque" => format!("tau{joint}_Nm"),
+                _ => continue,
+            };
+            let limit = v["limit"].as_f64().unwrap();
+            // How far a value is past the limit: outside [lo, hi] for a position, beyond
+            // the bound on the magnitude otherwise.
+            let past = |x: f64| match (kind, limits) {
+                ("joint limit", Some((lo, hi))) => (lo - x).max(x - hi),
+                _ => x.abs() - limit,
+            };
+            let values: Vec<f64> = (0..table.rows.len()).map(|r| table.value(r, &column)).collect();
+            let expected = values
+                .iter()
+                .copied()
+                .filter(|&x| past(x) > 0.0)
+                .max_by(|a, b| past(*a).total_cmp(&past(*b)))
+                .expect("a sample past the limit");
+            // serde_json reads floats to within an ulp; the CSV is read exactly.
+            assert!(
+                close(worst, expected, 2.0 * f64::EPSILON * expected.abs()),
+                "{kind} of joint {joint}: worst {worst} vs {expected}"
+            );
+            assert_eq!(
+                v["samples"].as_u64().unwrap() as usize,
+                values.iter().filter(|&&x| past(x) > 0.0).count(),
+                "{kind} of joint {joint}: samples"
+            );
+            checked += 1;
+        }
+    }
+    // The tight joint on both sides (one violation), and at least one rating.
+    assert!(checked >= 2, "{checked} limits checked");
+    let tight_q3 = tight.summary()["violations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|v| v["kind"] == "joint limit" && v["joint"] == 3)
+        .expect("joint 3 leaves its range")
+        .clone();
+    assert!(tight_q3["worst"].as_f64().unwrap() > hi, "{tight_q3}");
+}
+
+/// Copies `from` (files and folders) into `to`.
+fn copy_tree(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_tree(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}
+
+/// "Up to X N" holds at X: on every example with a bounded force headroom, a re-run pressing
+/// with the force `summary.json` gives, and one with the force the verdict line prints,
+/// breaks no rating; 0.1% more breaks the binding joint's.
+#[test]
+fn every_example_keeps_its_ratings_at_its_headroom_force() {
+    let dir = temp_dir();
+    let examples = dir.path().join("examples");
+    copy_tree(&crate::common::examples_dir(), &examples);
+    let mut checked = 0;
+    for entry in std::fs::read_dir(&examples).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let quick = ["--no-plots", "--no-report", "--no-csv", "--quiet"];
+        let first = draw_run(&[&[path_arg(&path).as_str()][..], &quick].concat());
+        assert_no_panic(&first.output);
+        let summary = first.summary();
+        let headroom = &summary["verdict"]["force_headroom"];
+        let (Some(force), Some(joint)) = (headroom["max_force_n"].as_f64(), headroom["joint"].as_u64())
+        else {
+            continue;
+        };
+        let line = summary["verdict"]["lines"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(Value::as_str)
+            .find_map(|l| l.trim().strip_prefix("force headroom: up to "))
+            .expect("the headroom line")
+            .to_string();
+        let printed: f64 = line.split(' ').next().unwrap().parse().expect("a force");
+        assert!(
+            printed <= force,
+            "{}: printed {printed} above {force}",
+            path.display()
+        );
+        let text = std::fs::read_to_string(&path).unwrap();
+        let at_force = |f: f64| {
+            let mut scenario: toml::Table = toml::from_str(&text).unwrap();
+            let contact = scenario
+                .entry("contact")
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            contact
+                .as_table_mut()
+                .unwrap()
+                .insert("force".into(), toml::Value::from(f));
+            let copy = examples.join(format!("at-{f}-{}", path.file_name().unwrap().to_string_lossy()));
+            std::fs::write(&copy, toml::to_string(&scenario).unwrap()).unwrap();
+            let run = draw_run(&[&[path_arg(&copy).as_str(), "--strict"][..], &quick].concat());
+            assert_no_panic(&run.output);
+            run.summary()
+        };
+        let breaks =
+            |s: &Map<String, Value>, joint: Option<u64>| {
+                s["violations"].as_array().unwrap().iter().any(|v| {
+                    v["kind"] == "rated torque" && joint.is_none_or(|j| v["joint"].as_u64() == Some(j))
+                })
+            };
+        for f in [force, printed] {
+            let s = at_force(f);
+            assert!(
+                !breaks(&s, None),
+                "{} at {f} N: {:?}",
+                path.display(),
+                s["violations"]
+            );
+        }
+        assert!(
+            breaks(&at_force(force * 1.001), Some(joint)),
+            "{}",
+            path.display()
+        );
+        checked += 1;
+    }
+    assert!(checked >= 3, "{checked} examples with a bounded headroom");
 }

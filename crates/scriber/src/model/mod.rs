@@ -471,6 +471,13 @@ impl Model {
     pub fn joint_from_tcp(&self) -> &Transform {
         &self.joint_from_tcp
     }
+    /// The angle between the TCP's z axis (the pen) and the last joint's axis (z of its
+    /// frame), rad in `[0, pi]`: 0 for a pen along the flange, `pi / 2` for one sticking out
+    /// sideways.
+    pub fn pen_tilt(&self) -> f64 {
+        let z = self.joint_from_tcp.rotation.column(2);
+        z.xy().norm().atan2(z.z)
+    }
     /// Gravitational acceleration in the base frame, m/s^2.
     pub fn gravity(&self) -> Vec3 {
         self.gravity

@@ -457,7 +457,7 @@ impl Compiler<'_> {
         // Every link's body (0: the base) and its placement in that body's joint frame, in
         // tree order; off-chain joints are taken at q = 0.
         let n = joints.len();
-        let mut notes = Vec::new();
+        let mut notes = tip_notes(robot, tip, tip_link, &chain, movable_depth[tip_link]);
         let mut link_body = vec![0usize; robot.links.len()];
         let mut body_from_link = vec![Transform::identity(); robot.links.len()];
         let mut bodies = vec![Inertial::zero(); n + 1];
@@ -536,4 +536,46 @@ fn chain_movable(chain: &[usize], robot: &urdf_rs::Robot, k: usize) -> usize {
         .filter(|&j| is_movable(&robot.joints[j].joint_type))
         .nth(k - 1)
         .unwrap_or(chain[0])
+}
+
+/// Words in a joint's or link's name that say it moves a gripper, not the arm.
+const GRIPPER_WORDS: [&str; 4] = ["finger", "gripper", "jaw", "claw"];
+
+/// What a run should know of its tip: which link it is and why, when the file's chain was
+/// followed by default; and when the chain's last movable joint is, by its name, a gripper's
+/// or a finger's (a jaw taken for an arm joint), which link to give as `tip` instead.
+fn tip_notes(
+    robot: &urdf_rs::Robot,
+    asked: Option<&str>,
+    tip: usize,
+    chain: &[usize],
+    depth: usize,
+) -> Vec<String> {
+    let mut notes = Vec::new();
+    let tip_name = &robot.links[tip].name;
+    if asked.is_none() {
+        notes.push(format!(
+            "no tip given: the TCP is link `{tip_name}`, the end of the longest chain of movable \
+             joints ({depth}); give `tip` (or --tip) to choose another link, such as a tool flange"
+        ));
+    }
+    let last_movable = chain
+        .iter()
+        .rev()
+        .find(|&&j| is_movable(&robot.joints[j].joint_type));
+    if let Some(&j) = last_movable {
+        let joint = &robot.joints[j];
+        let named = |name: &str| {
+            let name = name.to_ascii_lowercase();
+            GRIPPER_WORDS.iter().any(|w| name.contains(w))
+        };
+        if named(&joint.name) || named(&joint.child.link) {
+            notes.push(format!(
+                "the chain to `{tip_name}` ends in joint `{}`, which by its name moves a gripper or a \
+                 finger, not the arm: give tip = \"{}\" (the link it hangs from) for the arm alone",
+                joint.name, joint.parent.link
+            ));
+        }
+    }
+    notes
 }

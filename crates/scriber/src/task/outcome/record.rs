@@ -2,7 +2,7 @@
 //! violation of a run is added here, one sample at a time, and closed by
 //! [`Summary::finish`] into the run's warnings.
 
-use super::summary::{LinkClearance, Peak, Summary, ViolationKind, When};
+use super::summary::{LinkClearance, Peak, Summary, ViolationKind, When, RATING_ROUND_OFF};
 use super::warning::Warning;
 use crate::model::Data;
 use crate::task::simulate::{Dynamics, Sample, Task};
@@ -17,7 +17,6 @@ impl Summary {
             segment: sample.segment,
             stroke: sample.stroke,
         };
-        self.stroke_now = when.stroke;
         self.add_verdict_parts(task, sample, data, when);
         self.samples += 1;
         self.torque.add(sample.tau);
@@ -43,7 +42,6 @@ impl Summary {
         }
         self.min_rank = self.min_rank.min(sample.rank);
         self.min_manipulability = self.min_manipulability.min(sample.manipulability);
-        let (t, seg) = (sample.time, sample.segment);
         for (i, joint) in model.joints().iter().enumerate() {
             if let Some([lo, hi]) = joint.limits {
                 let q = sample.q[i];
@@ -51,8 +49,7 @@ impl Summary {
                     self.record(
                         ViolationKind::PositionLimit,
                         i + 1,
-                        t,
-                        seg,
+                        when,
                         q,
                         if q < lo { lo } else { hi },
                     );
@@ -60,12 +57,12 @@ impl Summary {
             }
             if let Some(limit) = joint.max_velocity {
                 if sample.qd[i].abs() > limit {
-                    self.record(ViolationKind::VelocityLimit, i + 1, t, seg, sample.qd[i], limit);
+                    self.record(ViolationKind::VelocityLimit, i + 1, when, sample.qd[i], limit);
                 }
             }
             if let Some(limit) = joint.max_torque {
                 if sample.tau[i].abs() > limit {
-                    self.record(ViolationKind::RatedTorque, i + 1, t, seg, sample.tau[i], limit);
+                    self.record(ViolationKind::RatedTorque, i + 1, when, sample.tau[i], limit);
                 }
             }
         }
@@ -73,8 +70,7 @@ impl Summary {
             self.record(
                 ViolationKind::Tracking,
                 0,
-                t,
-                seg,
+                when,
                 sample.tracking_error,
                 task.tracking_tolerance,
             );
@@ -98,7 +94,8 @@ impl Summary {
             for (i, (interval, rated)) in self.headroom.iter_mut().zip(ratings).enumerate() {
                 if let (Some(interval), Some(rated)) = (interval, rated) {
                     let per_newton = sample.tau_contact[i] / force;
-                    interval.add(sample.tau[i] - sample.tau_contact[i], per_newton, rated, when);
+                    let within = rated * (1.0 - RATING_ROUND_OFF);
+                    interval.add(sample.tau[i] - sample.tau_contact[i], per_newton, within, when);
                 }
             }
         }
@@ -111,14 +108,7 @@ impl Summary {
                 });
             }
             if distance < 0.0 {
-                self.record(
-                    ViolationKind::WallCrossing,
-                    link,
-                    when.time,
-                    when.segment,
-                    distance,
-                    0.0,
-                );
+                self.record(ViolationKind::WallCrossing, link, when, distance, 0.0);
             }
         }
         // Off the path because the arm cannot get there: singular with the lost direction mostly
@@ -131,8 +121,7 @@ impl Summary {
             self.record(
                 ViolationKind::Reach,
                 0,
-                when.time,
-                when.segment,
+                when,
                 sample.tracking_error,
                 task.tracking_tolerance,
             );

@@ -28,6 +28,14 @@ pub struct HeadroomInterval {
     pub highest_at: Option<When>,
 }
 
+/// The share of a rating the force headroom keeps back: the headroom is the largest force
+/// that keeps every joint within `(1 - RATING_ROUND_OFF) * rating`. A re-run at that force
+/// adds the contact torque in another order of operations (and full dynamics evaluates all
+/// parts at once), which moves a torque by some 1e-16 of its size; without the margin the
+/// binding joint could land an ulp over its rating. It moves the headroom by
+/// `1e-12 * rating / lever arm`, some 1e-10 N.
+pub const RATING_ROUND_OFF: f64 = 1e-12;
+
 /// A contact torque per newton (a lever arm, m) this small is round-off of a zero: the
 /// rounding error of `J^T u` is about `1e-16` times the arm's size (~1 m), and no physical
 /// lever arm is a picometre.
@@ -226,8 +234,6 @@ pub struct Summary {
     pub force: f64,
     /// The closest any link (the pen's excepted) came to the wall.
     pub link_clearance: Option<LinkClearance>,
-    /// The stroke [`Summary::record`] files violations under; set before each sample.
-    pub(crate) stroke_now: usize,
 }
 
 impl Summary {
@@ -271,7 +277,6 @@ impl Summary {
                 .collect(),
             force: 0.0,
             link_clearance: None,
-            stroke_now: 1,
         }
     }
 
@@ -335,38 +340,34 @@ impl Summary {
             .collect()
     }
 
-    /// Records a violation sample; keeps the first occurrence and counts the rest.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn record(
-        &mut self,
-        kind: ViolationKind,
-        joint: usize,
-        time: f64,
-        segment: usize,
-        value: f64,
-        limit: f64,
-    ) {
+    /// Records a sample that broke a limit, `at` where it lies in the run; keeps the first
+    /// occurrence and counts the rest.
+    pub(crate) fn record(&mut self, kind: ViolationKind, joint: usize, at: When, value: f64, limit: f64) {
         if let Some(v) = self
             .violations
             .iter_mut()
             .find(|v| v.kind == kind && v.joint == joint)
         {
             v.samples += 1;
-            if value.abs() > v.worst.abs() {
+            // Against the limit this sample broke: a joint may leave its range on either side.
+            let excess = kind.excess(value, limit);
+            if excess > v.worst_excess {
                 v.worst = value;
+                v.worst_excess = excess;
             }
             return;
         }
         self.violations.push(Violation {
             kind,
             joint,
-            time,
-            segment,
+            time: at.time,
+            segment: at.segment,
             value,
             limit,
             samples: 1,
             worst: value,
-            stroke: self.stroke_now,
+            stroke: at.stroke,
+            worst_excess: kind.excess(value, limit),
         });
     }
 }
@@ -374,6 +375,42 @@ impl Summary {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The worst value is the one furthest past the limit it broke: below a positive lower
+    /// limit that is the smallest value (the Kinova run that reported 0.331593 beyond 0.331613
+    /// while its joint went down to 0.2213), beyond a rating the largest magnitude, and for a
+    /// joint that leaves its range on both sides the side it leaves further.
+    #[test]
+    fn the_worst_value_is_the_one_furthest_past_the_limit() {
+        let model = crate::catalog::load("ur3").unwrap();
+        let mut s = Summary::new(&model);
+        let at = When {
+            time: 0.0,
+            segment: 1,
+            stroke: 1,
+        };
+        for q in [0.331043, 0.2213, 0.331593] {
+            s.record(ViolationKind::PositionLimit, 3, at, q, 0.331613);
+        }
+        for tau in [-30.0, 29.0, -31.5, 31.0] {
+            s.record(ViolationKind::RatedTorque, 2, at, tau, 28.0);
+        }
+        // Below -1.0 by 0.1, then above 1.0 by 0.3, then below by 0.2.
+        for (q, limit) in [(-1.1, -1.0), (1.3, 1.0), (-1.2, -1.0)] {
+            s.record(ViolationKind::PositionLimit, 5, at, q, limit);
+        }
+        let worst = |kind, joint| {
+            let v = s
+                .violations
+                .iter()
+                .find(|v| v.kind == kind && v.joint == joint)
+                .unwrap();
+            (v.worst, v.samples)
+        };
+        assert_eq!(worst(ViolationKind::PositionLimit, 3), (0.2213, 3));
+        assert_eq!(worst(ViolationKind::RatedTorque, 2), (-31.5, 4));
+        assert_eq!(worst(ViolationKind::PositionLimit, 5), (1.3, 3));
+    }
 
     /// Hand-solved intervals of `|a + f b| <= 20`: `(a, b) = (10, 2)` gives `[-15, 5]`,
     /// `(-30, 4)` gives `[2.5, 12.5]`, `(5, -1)` gives `[-15, 25]` (ends swapped); together

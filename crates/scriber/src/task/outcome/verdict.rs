@@ -329,7 +329,7 @@ impl Verdict {
                 at,
             }) if f.is_finite() => Some(format!(
                 "up to {:.3} N pressing (now {:.3} N); joint {} binds{}",
-                f,
+                millinewtons_down(*f),
                 summary.force,
                 joint,
                 at.map_or(String::new(), |a| format!(" at t = {:.3} s", a.time))
@@ -358,7 +358,7 @@ impl Verdict {
                     text: format!(
                         "joint {} needs at least {:.3} N of pressing to stay within its rating",
                         i + 1,
-                        h.lowest
+                        millinewtons_up(h.lowest)
                     ),
                     labelled: false,
                 });
@@ -396,4 +396,15 @@ pub fn verdict_lines(headline: &str, details: &[VerdictDetail]) -> Vec<String> {
     std::iter::once(format!("verdict: {headline}"))
         .chain(details.iter().map(|d| format!("  {d}")))
         .collect()
+}
+
+/// `force` rounded down to a whole millinewton, N: "up to" the printed force holds, printed
+/// to three decimals (rounding to nearest could print a force just past the headroom).
+fn millinewtons_down(force: f64) -> f64 {
+    (force * 1e3).floor() / 1e3
+}
+
+/// `force` rounded up to a whole millinewton, N: "at least" the printed force holds.
+fn millinewtons_up(force: f64) -> f64 {
+    (force * 1e3).ceil() / 1e3
 }

@@ -95,10 +95,31 @@ pub struct Violation {
     pub limit: f64,
     /// Number of samples that broke it.
     pub samples: usize,
-    /// The worst value over the run.
+    /// The worst value over the run: the one furthest past its limit (for a joint position,
+    /// the one furthest outside the joint's range, which for a lower limit above zero is the
+    /// smallest, not the largest in magnitude).
     pub worst: f64,
     /// 1-based stroke of the first violation.
     pub stroke: usize,
+    /// How far `worst` is past its limit ([`ViolationKind::excess`]).
+    #[serde(skip)]
+    pub worst_excess: f64,
+}
+
+impl ViolationKind {
+    /// How far `value` is past `limit`, in the kind's unit: the distance outside the range
+    /// for a joint position (`limit` the bound it crossed) and for a wall crossing (`limit`
+    /// 0), the magnitude beyond the bound for speeds, torques and tracking errors (`limit`
+    /// the bound on the magnitude).
+    pub fn excess(self, value: f64, limit: f64) -> f64 {
+        match self {
+            ViolationKind::PositionLimit | ViolationKind::WallCrossing => (value - limit).abs(),
+            ViolationKind::VelocityLimit
+            | ViolationKind::RatedTorque
+            | ViolationKind::Tracking
+            | ViolationKind::Reach => value.abs() - limit,
+        }
+    }
 }
 
 impl Violation {

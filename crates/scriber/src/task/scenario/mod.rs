@@ -236,6 +236,7 @@ fn placed_in_file(error: Error, text: &str, source_name: &str) -> Error {
 fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenario> {
     let model = robot::robot(&file, base)?;
     let mut notes: Vec<String> = model.notes().to_vec();
+    notes.extend(robot::pen_tilt_note(&model));
     let dynamics = dynamics(file.dynamics.as_deref())?;
     let strokes = drawing::drawing_strokes(&file.drawing, base)?;
     let (start, wall, pen_start) =
@@ -286,6 +287,34 @@ mod tests {
         assert!((s.task.wall.point - report.task.wall.point).norm() < 1e-15);
         assert_eq!(s.task.schedule, report.task.schedule);
         assert!(matches!(s.task.integrator, Integrator::ClosedLoop { .. }));
+    }
+
+    /// A tool turned by a quarter turn about y sticks the pen out sideways: the scenario
+    /// says so, with the angle and the axis, and says nothing of a pen along the flange or
+    /// one tilted by less than the threshold.
+    #[test]
+    fn a_sideways_pen_is_noted() {
+        let tool = |rpy: &str| format!("robot = \"ur5e\"\n[tool]\nxyz = [0.0, 0.0, 0.12]\nrpy = {rpy}\n");
+        let tilted = |text: &str| {
+            let s = parse(text).unwrap();
+            s.notes
+                .iter()
+                .filter(|n| n.contains("deg away from the last joint's axis"))
+                .cloned()
+                .collect::<Vec<_>>()
+        };
+        let sideways = tilted(&tool("[3.141592653589793, 1.5707963267948966, 0.0]"));
+        assert_eq!(sideways.len(), 1, "{sideways:?}");
+        assert!(
+            sideways[0].contains("points 90.0 deg") && sideways[0].contains("[tool] rpy"),
+            "{sideways:?}"
+        );
+        assert!(tilted(&tool("[0.0, 0.0, 0.0]")).is_empty());
+        assert!(
+            tilted(&tool("[0.0, 0.5, 0.0]")).is_empty(),
+            "28.6 deg is below the threshold"
+        );
+        assert_eq!(tilted(&tool("[0.0, 0.55, 0.0]")).len(), 1, "31.5 deg is above it");
     }
 
     #[test]

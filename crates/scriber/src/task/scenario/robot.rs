@@ -52,3 +52,27 @@ pub(super) fn robot(file: &ScenarioFile, base: &FsPath) -> Result<Model> {
     }
     Ok(model)
 }
+
+/// A pen this far from the last joint's axis is noted: more likely a turned end-effector
+/// frame than a pen held at an angle on purpose, rad (30 deg).
+pub(super) const PEN_TILT_NOTE_RAD: f64 = std::f64::consts::FRAC_PI_6;
+
+/// A note when the pen (the TCP's z axis) points far from the last joint's axis: a URDF
+/// whose end-effector frame is turned makes `[tool] xyz = [0, 0, L]` stick the pen out
+/// sideways, which runs and reads as feasible with the wrong numbers.
+pub(super) fn pen_tilt_note(model: &Model) -> Option<String> {
+    let tilt = model.pen_tilt();
+    (tilt > PEN_TILT_NOTE_RAD).then(|| {
+        let z = model.joint_from_tcp().rotation.column(2);
+        format!(
+            "the pen (the TCP's z axis) points {:.1} deg away from the last joint's axis (along ({:.3}, {:.3}, \
+             {:.3}) in the last joint's frame): if it is meant to point along the flange, turn the tool with \
+             `[tool] rpy` (the TCP frame's rotation in the frame the robot ends in; `scriber robot show` \
+             prints that frame)",
+            tilt.to_degrees(),
+            z.x,
+            z.y,
+            z.z
+        )
+    })
+}

@@ -204,8 +204,12 @@ impl Pending {
     }
 }
 
-/// What the run adds up across samples, beside the summary.
+/// What the run adds up across samples, beside the summary: where the pen went (for the
+/// closure and end errors) and the spike detector.
 struct Bookkeeping {
+    spikes: spike::SpikeDetector,
+    /// Whether each stroke of the path is closed.
+    closed_strokes: Vec<bool>,
     first_tcp: Option<Vec3>,
     last_tcp: Vec3,
     // Where the pen was when the current stroke started (for its closure error).
@@ -254,6 +258,8 @@ where
     summary.pen_up_travel = task.path.pen_up_travel();
     summary.file_order_travel = task.path.file_order_travel;
     let mut book = Bookkeeping {
+        spikes: spike::SpikeDetector::new(task),
+        closed_strokes,
         first_tcp: None,
         last_tcp: Vec3::zeros(),
         stroke_start_tcp: None,
@@ -261,7 +267,6 @@ where
         last_index: task.schedule.sample_count() - 1,
     };
     let last_index = book.last_index;
-    let mut spikes = spike::SpikeDetector::new(task);
     let mut stopped = false;
     for (index, node) in nodes(&task.schedule).enumerate() {
         if q.iter().any(|x| !x.is_finite()) {
@@ -352,8 +357,7 @@ where
                     &mut s.probe,
                     &mut s.solve,
                     &s.q_stage,
-                    segment,
-                    t0 + fraction * dt,
+                    &task.state(segment, t0 + fraction * dt),
                     &mut s.null_motion,
                     &mut out,
                 );
@@ -377,16 +381,7 @@ where
         };
         for &(k, stencil) in ready {
             let sample = finish_sample(task, &slots, k, stencil, &mut s, &strokes);
-            if complete(
-                task,
-                &mut summary,
-                &mut book,
-                &mut spikes,
-                &closed_strokes,
-                &slots[k % 3],
-                &sample,
-                &mut sink,
-            ) {
+            if book.complete(task, &mut summary, &slots[k % 3], &sample, &mut sink) {
                 stopped = true;
                 break;
             }
@@ -403,16 +398,7 @@ where
         };
         if let Some(stencil) = stencil {
             let sample = finish_sample(task, &slots, last_index, stencil, &mut s, &strokes);
-            complete(
-                task,
-                &mut summary,
-                &mut book,
-                &mut spikes,
-                &closed_strokes,
-                &slots[last_index % 3],
-                &sample,
-                &mut sink,
-            );
+            book.complete(task, &mut summary, &slots[last_index % 3], &sample, &mut sink);
         }
     }
     summary.closure_error =
@@ -426,7 +412,7 @@ where
     let end = task.wall.to_base(task.path.segments[last].end());
     summary.end_error = (book.last_tcp - end).norm();
     summary.finish(task);
-    spikes.finish(task, &mut summary.warnings);
+    book.spikes.finish(task, &mut summary.warnings);
     Ok(summary)
 }
 
@@ -529,46 +515,51 @@ fn finish_sample<'a>(
     }
 }
 
-/// Records a finished sample and hands it to `sink`; true when `sink` stops the run.
-#[allow(clippy::too_many_arguments)]
-fn complete<F>(
-    task: &Task,
-    summary: &mut Summary,
-    book: &mut Bookkeeping,
-    spikes: &mut spike::SpikeDetector,
-    closed_strokes: &[bool],
-    p: &Pending,
-    sample: &Sample,
-    sink: &mut F,
-) -> bool
-where
-    F: FnMut(&Sample) -> ControlFlow<()>,
-{
-    summary.add_sample(task, sample, &p.data);
-    spikes.add(
-        task,
-        sample,
-        &p.data,
-        p.demand,
-        p.velocity_jump,
-        p.pen_down != p.leaves_down,
-    );
-    let tcp = sample.tcp;
-    book.first_tcp.get_or_insert(tcp);
-    book.last_tcp = tcp;
-    let index = sample.index;
-    // A stroke starts where the step leaving a sample is drawn after a pen-up move (or
-    // at the start), and ends where a drawn step is followed by a pen-up move (or the end).
-    if p.leaves_down && (index == 0 || !p.pen_down) {
-        book.stroke_start_tcp = Some(tcp);
-    }
-    let stroke_ends = p.pen_down && (index == book.last_index || !p.leaves_down);
-    if stroke_ends && closed_strokes.get(sample.stroke - 1).copied().unwrap_or(false) {
-        if let Some(start) = book.stroke_start_tcp.take() {
-            book.closure_error = book.closure_error.max((tcp - start).norm());
+impl Bookkeeping {
+    /// Records a finished sample and hands it to `sink`; true when `sink` stops the run.
+    fn complete<F>(
+        &mut self,
+        task: &Task,
+        summary: &mut Summary,
+        p: &Pending,
+        sample: &Sample,
+        sink: &mut F,
+    ) -> bool
+    where
+        F: FnMut(&Sample) -> ControlFlow<()>,
+    {
+        summary.add_sample(task, sample, &p.data);
+        self.spikes.add(
+            task,
+            sample,
+            &p.data,
+            p.demand,
+            p.velocity_jump,
+            p.pen_down != p.leaves_down,
+        );
+        let tcp = sample.tcp;
+        self.first_tcp.get_or_insert(tcp);
+        self.last_tcp = tcp;
+        let index = sample.index;
+        // A stroke starts where the step leaving a sample is drawn after a pen-up move (or
+        // at the start), and ends where a drawn step is followed by a pen-up move (or the end).
+        if p.leaves_down && (index == 0 || !p.pen_down) {
+            self.stroke_start_tcp = Some(tcp);
         }
+        let stroke_ends = p.pen_down && (index == self.last_index || !p.leaves_down);
+        if stroke_ends
+            && self
+                .closed_strokes
+                .get(sample.stroke - 1)
+                .copied()
+                .unwrap_or(false)
+        {
+            if let Some(start) = self.stroke_start_tcp.take() {
+                self.closure_error = self.closure_error.max((tcp - start).norm());
+            }
+        }
+        sink(sample).is_break()
     }
-    sink(sample).is_break()
 }
 
 #[cfg(test)]

@@ -215,21 +215,19 @@ impl Task {
         }
     }
 
-    /// Rates of the open-loop ODE at `q`, time `local` of `segment`, using `data` as scratch.
-    #[allow(clippy::too_many_arguments)]
+    /// Rates of the open-loop ODE at `q` where the path is at `state`, using `data` as
+    /// scratch.
     pub(super) fn open_loop_rate(
         &self,
         data: &mut Data,
         scratch: &mut SolveScratch,
         q: &[f64],
-        segment: usize,
-        local: f64,
+        state: &PathState,
         null_motion: &mut [f64],
         out: &mut [f64],
     ) {
-        let state = self.state(segment, local);
         algorithm::jacobian(&self.model, data, q);
-        self.rate(data, scratch, q, &self.xd_open_loop(&state), null_motion, out);
+        self.rate(data, scratch, q, &self.xd_open_loop(state), null_motion, out);
     }
 }
 

@@ -441,6 +441,48 @@ fn side_branches_fold_into_their_chain_body_and_locked_joints_are_noted() {
     assert!(to_finger.notes().iter().any(|n| n.contains("`j3`")));
 }
 
+/// The tip is never chosen in silence: without `tip` the model notes which link it took and
+/// why; a chain whose last movable joint is, by its name, a gripper's says which link to give
+/// as `tip` instead; an arm given its tip, ending in an arm joint, notes nothing of it.
+#[test]
+fn the_tip_is_named_when_chosen_by_default_and_a_gripper_joint_at_the_end_is_pointed_out() {
+    let bare = arm_with_branch("");
+    let default = load(&bare, None);
+    assert_eq!(default.notes().len(), 1, "{:?}", default.notes());
+    let note = &default.notes()[0];
+    assert!(
+        note.starts_with("no tip given: the TCP is link `link3`")
+            && note.contains("(3)")
+            && note.contains("`tip`"),
+        "{note}"
+    );
+    assert!(load(&bare, Some("link3")).notes().is_empty());
+    // A jaw on a prismatic joint at the end of the chain, as a gripper's URDF has it.
+    let jaw = arm_with_branch(&format!(
+        r#"<link name="gripper_jaw">{MASSIVE}</link>
+        <joint name="jaw_joint" type="prismatic"><parent link="link3"/><child link="gripper_jaw"/>
+          <origin xyz="0 0.05 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
+          <limit lower="0" upper="0.04" effort="20" velocity="0.2"/></joint>"#
+    ));
+    let with_jaw = load(&jaw, None);
+    assert_eq!(with_jaw.dof(), 4, "the jaw is taken as a fourth joint");
+    let warned: Vec<&String> = with_jaw
+        .notes()
+        .iter()
+        .filter(|n| n.contains("ends in joint `jaw_joint`"))
+        .collect();
+    assert_eq!(warned.len(), 1, "{:?}", with_jaw.notes());
+    assert!(warned[0].contains("tip = \"link3\""), "{}", warned[0]);
+    // Given the link before it, the arm alone: three joints, the jaw locked, no warning.
+    let arm = load(&jaw, Some("link3"));
+    assert_eq!(arm.dof(), 3);
+    assert!(
+        arm.notes().iter().all(|n| !n.contains("ends in joint")),
+        "{:?}",
+        arm.notes()
+    );
+}
+
 #[test]
 fn continuous_joints_have_no_position_limits() {
     let text = r#"<robot name="c"><link name="base"/><link name="arm"/>
