@@ -40,6 +40,31 @@ fn joint_values(model: &Model, name: &str, text: Option<&str>, deg: bool) -> Res
             }
         }
     }
+    let bound = scriber::limits::MAX_JOINT_VALUE;
+    for (k, (v, joint)) in values.iter().zip(model.joints()).enumerate() {
+        let unit = joint.kind.position_unit();
+        if v.abs() > bound {
+            bail!(
+                "--{name}: joint {}: {} {unit} is beyond the bound of {} on a joint value{}",
+                k + 1,
+                scriber::limits::show(*v),
+                scriber::limits::show(bound),
+                if deg { " (given in degrees)" } else { "" }
+            );
+        }
+        // A position outside the joint's range is still evaluated, and said.
+        if let (Some([lo, hi]), "q") = (joint.limits, name) {
+            if *v < lo || *v > hi {
+                eprintln!(
+                    "note: --q: joint {} at {} {unit} is outside its range [{}, {}] {unit}",
+                    k + 1,
+                    scriber::limits::show(*v),
+                    scriber::limits::show(lo),
+                    scriber::limits::show(hi)
+                );
+            }
+        }
+    }
     Ok(values)
 }
 

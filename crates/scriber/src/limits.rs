@@ -29,7 +29,7 @@
 //! | link radii | up to [`MAX_LINK_RADIUS_M`] = 2 m | the thickest industrial arm links are under 0.5 m |
 //! | `contact.force` | up to [`MAX_FORCE_N`] = 10 kN | heavy-payload arms press at most a few kN |
 //! | `contact.friction` | up to [`MAX_FRICTION`] = 2 | rubber on dry surfaces is about 1 |
-//! | joint values (start, guess) | `abs(q)` up to [`MAX_JOINT_VALUE`] = 1000 rad (or m) | 160 turns: continuous joints turn a few |
+//! | joint values (start, guess, `eval --q`) | `abs(q)` up to [`MAX_JOINT_VALUE`] = 1000 rad (or m) | 160 turns: continuous joints turn a few |
 //! | closed-loop and null-space gains | up to [`MAX_GAIN_PER_S`] = 10^4 1/s | also stay below 1 / step, checked with the schedule |
 //! | null-space weights | up to [`MAX_WEIGHT`] = 10^6 | relative weights |
 //! | `solver.cutoff` | above 0 and below 1 | a relative rank cutoff |
@@ -85,7 +85,8 @@ pub const MAX_LINK_RADIUS_M: f64 = 2.0;
 pub const MAX_FORCE_N: f64 = 10_000.0;
 /// Largest Coulomb friction coefficient.
 pub const MAX_FRICTION: f64 = 2.0;
-/// Largest magnitude of a joint value (start joints, IK guess, joint limits), rad or m.
+/// Largest magnitude of a joint value (start joints, IK guess, `eval`'s joint values, joint
+/// limits), rad or m.
 pub const MAX_JOINT_VALUE: f64 = 1000.0;
 /// Largest feedback gain (closed-loop position and orientation, null space), 1/s.
 pub const MAX_GAIN_PER_S: f64 = 10_000.0;

@@ -217,7 +217,11 @@ fn drawing_size_and_placement_are_bounded() {
     let circle = |radius: &str| format!("[[drawing.shapes]]\nshape = \"circle\"\nradius = {radius}\n");
     refused(&circle("4.9e-7"), &["drawing", "9.8e-7 m across"]);
     refused(&circle("50.001"), &["drawing", "100.002 m across"]);
-    refused(&circle("1e300"), &["drawing", "2e300 m across"]);
+    // A radius past 1000 m is named by its key (it made the placed drawing infinite).
+    refused(
+        &circle("1e300"),
+        &["drawing.shapes[0].radius", "at most 1000 m", "1e300"],
+    );
     refused("[drawing]\norigin = [1000.5, 0]\n", &["drawing.origin", "1000 m"]);
     refused("[drawing]\norigin = [nan, 0]\n", &["drawing.origin", "NaN"]);
 }
@@ -267,13 +271,17 @@ fn fixed_length_arrays_are_not_truncated() {
 }
 
 #[test]
-fn a_huge_radius_is_blamed_on_the_drawing_size_or_reach() {
+fn a_huge_radius_is_blamed_on_its_key_the_drawing_size_or_reach() {
     let circle = |radius: &str, wall: &str| {
         format!("{wall}[[drawing.shapes]]\nshape = \"circle\"\nradius = {radius}\n")
     };
     let with_point = "[wall]\npoint = [-0.2173, -0.3878, 1.03611]\n";
     for wall in ["", with_point] {
-        refused(&circle("1e6", wall), &["drawing", "2000000 m across", "100 m"]);
+        refused(
+            &circle("1e6", wall),
+            &["drawing.shapes[0].radius", "at most 1000 m", "metres"],
+        );
+        refused(&circle("60", wall), &["drawing", "120 m across", "100 m"]);
         refused(&circle("10", wall), &["drawing", "out of reach"]);
     }
 }

@@ -14,6 +14,7 @@
 //! - [`path`]: [`Path`], the placed strokes joined by [`PenUpMoves`].
 //! - [`order`]: stroke order (nearest neighbour, 2-opt, Or-opt).
 //! - [`svg`] and [`text`]: strokes from an SVG file and from text in a single-stroke font.
+//!   `svg_work.rs` bounds the work an SVG would make (nesting, arcs) before it is parsed.
 //!
 //! Points are [`crate::math::Point2`] (wall coordinates, m), re-exported here.
 
@@ -22,6 +23,7 @@ pub mod path;
 pub mod segment;
 pub mod shape;
 pub mod svg;
+mod svg_work;
 pub mod text;
 
 pub use crate::math::{Point2, Point3};

@@ -202,6 +202,24 @@ pub(super) fn positive(field: String, value: f64, what: &str) -> Result<()> {
     }
 }
 
+/// A shape's length (a radius, a width, a height): finite, > 0 and at most
+/// [`MAX_COORDINATE_M`], so that a huge one is named by its key, not by the placed drawing's
+/// size it makes infinite.
+fn length(field: String, value: f64, what: &str) -> Result<()> {
+    positive(field.clone(), value, what)?;
+    if value > MAX_COORDINATE_M {
+        return Err(Error::InvalidScenario {
+            field,
+            problem: format!(
+                "{what} must be at most {} m, got {} m (lengths are in metres)",
+                show(MAX_COORDINATE_M),
+                show(value)
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// An SVG's or a text's size: > 0 and at most [`MAX_DRAWING_SIZE_M`], checked before the
 /// reader flattens curves at a tolerance relative to it.
 fn size_at_most(field: String, value: f64, what: &str) -> Result<()> {
@@ -335,7 +353,7 @@ impl Shape {
                 start_deg,
                 sweep_deg,
             } => {
-                positive(f("radius"), *radius, "the radius")?;
+                length(f("radius"), *radius, "the radius")?;
                 positive(f("sweep_deg"), sweep_deg.abs(), "the sweep's magnitude")?;
                 angle_deg(f("sweep_deg"), *sweep_deg)?;
                 angle_deg(f("start_deg"), *start_deg)?;
@@ -352,7 +370,7 @@ impl Shape {
                 start_deg,
                 clockwise,
             } => {
-                positive(f("radius"), *radius, "the radius")?;
+                length(f("radius"), *radius, "the radius")?;
                 angle_deg(f("start_deg"), *start_deg)?;
                 vec![Segment::Arc {
                     center: *center,
@@ -366,8 +384,8 @@ impl Shape {
                 width,
                 height,
             } => {
-                positive(f("width"), *width, "the width")?;
-                positive(f("height"), *height, "the height")?;
+                length(f("width"), *width, "the width")?;
+                length(f("height"), *height, "the height")?;
                 let [x, y] = *corner;
                 let (w, h) = (*width, *height);
                 vec![
@@ -383,7 +401,7 @@ impl Shape {
                 sides,
                 start_deg,
             } => {
-                positive(f("radius"), *radius, "the radius")?;
+                length(f("radius"), *radius, "the radius")?;
                 if *sides < 3 || *sides > MAX_POLYGON_SIDES {
                     return Err(Error::InvalidScenario {
                         field: f("sides"),
@@ -405,9 +423,9 @@ impl Shape {
                 radius,
                 height,
             } => {
-                positive(f("radius"), *radius, "the radius")?;
+                length(f("radius"), *radius, "the radius")?;
                 let height = height.unwrap_or(*radius);
-                positive(f("height"), height, "the height")?;
+                length(f("height"), height, "the height")?;
                 let [cx, cy] = *center;
                 let (r, h) = (*radius, height);
                 vec![

@@ -9,6 +9,16 @@ use crate::model::Model;
 use std::path::Path as FsPath;
 
 pub(super) fn load_robot(name: &str, tip: Option<&str>, base: &FsPath) -> Result<Model> {
+    // An empty name would join to the scenario's own folder and read as "a directory".
+    if name.trim().is_empty() {
+        return Err(invalid(
+            "robot",
+            format!(
+                "is empty: give a built-in robot ({}) or the path of a robot or URDF file",
+                catalog::names().collect::<Vec<_>>().join(", ")
+            ),
+        ));
+    }
     let path = base.join(name);
     if catalog::source(name).is_none() && !path.exists() {
         return Err(invalid(

@@ -577,11 +577,14 @@ fn arcs_that_would_make_unbounded_work_are_refused_first() {
             "{}: {message}",
             path.display()
         );
-        assert!(
-            message.contains("<path> at line"),
-            "{}: {message}",
-            path.display()
-        );
+        // The arcs' finds name the path; the nesting find names the depth.
+        let named = path.file_name().unwrap().to_string_lossy();
+        let expected = if named.starts_with("stack-overflow-") {
+            "nested more than"
+        } else {
+            "<path> at line"
+        };
+        assert!(message.contains(expected), "{}: {message}", path.display());
         files += 1;
     }
     assert!(files >= 3);
@@ -590,4 +593,38 @@ fn arcs_that_would_make_unbounded_work_are_refused_first() {
         r#"<path d="M 0 0 A 5 3 0 1 0 10 0 a 1 1 0 0 1 2 2"/><circle r="4"/><rect width="9" height="9" rx="1e30"/>{many}"#
     ));
     assert!(!strokes(&ok, &options).is_empty());
+}
+
+/// Nesting is refused past `MAX_SVG_DEPTH` before the SVG library recurses through it:
+/// 20,000 nested groups overflowed the stack and aborted the process. At the bound a drawing
+/// still reads; one level more names the depth, the element and where it is.
+#[test]
+fn deep_nesting_is_refused_before_it_overflows_the_stack() {
+    use scriber::task::svg::MAX_SVG_DEPTH;
+    let nested = |groups: usize| {
+        svg(&format!(
+            "{}<path d=\"M 0 0 L 10 0\"/>{}",
+            "<g>".repeat(groups),
+            "</g>".repeat(groups)
+        ))
+    };
+    // The root <svg> and the groups are open around the (self-closed) path.
+    let at_bound = nested(MAX_SVG_DEPTH - 1);
+    assert_eq!(strokes(&at_bound, &width(0.1, [0.0, 0.0])).len(), 1);
+    for groups in [MAX_SVG_DEPTH, 20_000] {
+        let err = svg_strokes_from_str(&nested(groups), "deep.svg", &width(0.1, [0.0, 0.0]))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("deep.svg") && err.contains(&format!("nested more than {MAX_SVG_DEPTH} deep")),
+            "{err}"
+        );
+    }
+    // The fuzzing find itself, kept with the fuzz regressions.
+    let found = std::fs::read_to_string(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../fuzz/regressions/svg/stack-overflow-20000-nested-groups.svg"),
+    )
+    .unwrap();
+    assert!(svg_strokes_from_str(&found, "found.svg", &width(0.1, [0.0, 0.0])).is_err());
 }
