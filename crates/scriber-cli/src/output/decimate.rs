@@ -104,6 +104,26 @@ impl TorqueEnvelope {
         true
     }
 
+    /// Sets to exactly zero every part of every joint whose largest magnitude is at most
+    /// `relative` times the largest total torque of any joint: a torque that is zero but for
+    /// round-off (a wrist joint the task never loads, 1e-14 N m against tens) would otherwise
+    /// fill its plot's height with noise. Returns how many series were zeroed.
+    pub fn zero_round_off(&mut self, relative: f64) -> usize {
+        let magnitude = |values: &[f64]| values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let scale = self.series[0].iter().map(|v| magnitude(v)).fold(0.0f64, f64::max);
+        let mut zeroed = 0;
+        for part in &mut self.series {
+            for values in part.iter_mut() {
+                let largest = magnitude(values);
+                if largest > 0.0 && largest <= relative * scale {
+                    values.iter_mut().for_each(|v| *v = 0.0);
+                    zeroed += 1;
+                }
+            }
+        }
+        zeroed
+    }
+
     /// The same envelope with at most `buckets` buckets, each the union of consecutive closed
     /// ones: its minimum the smallest of their minima at the first one's start, its maximum
     /// the largest of their maxima at the last one's end, what an envelope with the coarser
@@ -323,6 +343,29 @@ mod tests {
         assert_eq!(envelope.time(), [0.0, 1.0, 1.5, 2.5, 3.0, 4.0, 4.5]);
         assert_eq!(envelope.part(0)[0], [-2.0, 11.0, -5.0, 14.0, -8.0, 17.0, -9.0]);
         assert_eq!(envelope.part(1)[0], [0.0; 7]);
+    }
+
+    /// A series that is zero but for round-off (1e-14 against 10) is shown as exactly zero;
+    /// a small but real one (1e-3 against 10), a zero one and the largest are kept.
+    #[test]
+    fn round_off_of_a_zero_torque_is_shown_as_zero() {
+        let mut envelope = TorqueEnvelope::with_stride(1, 3);
+        for (i, tau) in [[10.0, 1e-3, 2e-14], [-9.0, -1e-3, -1e-14]].iter().enumerate() {
+            let zero = [0.0; 3];
+            let mut sample = one_joint_sample(i, i as f64, tau, &zero);
+            sample.q = &zero;
+            sample.qd = &zero;
+            sample.qdd = &zero;
+            sample.tau_gravity = tau;
+            envelope.add(&sample);
+        }
+        envelope.flush();
+        // Joint 3's total and gravity parts.
+        assert_eq!(envelope.zero_round_off(1e-9), 2);
+        assert_eq!(envelope.part(0)[2], [0.0, 0.0]);
+        assert_eq!(envelope.part(1)[2], [0.0, 0.0]);
+        assert_eq!(envelope.part(0)[1], [1e-3, -1e-3]);
+        assert_eq!(envelope.part(0)[0], [10.0, -9.0]);
     }
 
     /// Coarsening an envelope by whole buckets gives what an envelope with the coarser

@@ -14,6 +14,11 @@ use scriber::task::Wall;
 /// How many torque buckets the run keeps (two display points each): the figures' width.
 pub const TORQUE_BUCKETS: usize = 4000;
 
+/// A displayed torque series this small against the run's largest total torque is round-off
+/// of a zero: the torques are sums of products of unit-size numbers, exact to some 1e-16 of
+/// their size, and no joint the task loads carries a billionth of another's torque.
+pub const ROUND_OFF: f64 = 1e-9;
+
 /// What a run keeps for display while it streams its samples.
 pub struct RunRecorder {
     wall: Wall,
@@ -56,9 +61,11 @@ impl RunRecorder {
         }
     }
 
-    /// Closes the last bucket at the end of the run.
+    /// Closes the last bucket at the end of the run; torques that are zero but for round-off
+    /// are shown as zero ([`ROUND_OFF`]).
     pub fn finish(mut self) -> Recording {
         let closes = self.torques.flush();
+        self.torques.zero_round_off(ROUND_OFF);
         self.figures.finish(closes);
         Recording {
             torques: self.torques,
