@@ -174,6 +174,11 @@ pub fn check_reach_of_strokes(model: &Model, wall: &Wall, strokes: &[Vec<Segment
     )
 }
 
+/// A drawing this many reaches beyond the reach gets the hint that lengths are in metres:
+/// a point given in millimetres lands a thousand times too far, an honest mistake of
+/// placement some tenths of a reach.
+const MILLIMETRE_HINT: f64 = 10.0;
+
 fn out_of_reach_error(model: &Model, out: Option<OutOfReach>, order: &str) -> Result<()> {
     match out {
         None => Ok(()),
@@ -184,7 +189,7 @@ fn out_of_reach_error(model: &Model, out: Option<OutOfReach>, order: &str) -> Re
                 problem: format!(
                     "out of reach: stroke {} ({order}), segment {}, point ({:.4}, {:.4}) m on the wall is at least \
                      {:.1} mm beyond what {} can reach ({:.4} m from ({:.4}, {:.4}, {:.4}) m): move the wall or the \
-                     drawing closer, or make it smaller",
+                     drawing closer, or make it smaller{}",
                     out.stroke,
                     out.segment,
                     out.point[0],
@@ -194,7 +199,13 @@ fn out_of_reach_error(model: &Model, out: Option<OutOfReach>, order: &str) -> Re
                     out.reach,
                     sphere.center.x,
                     sphere.center.y,
-                    sphere.center.z
+                    sphere.center.z,
+                    if out.beyond > MILLIMETRE_HINT * out.reach {
+                        " (lengths are in metres: a drawing this far out usually has a length given in \
+                         millimetres)"
+                    } else {
+                        ""
+                    }
                 ),
             })
         }
