@@ -86,13 +86,7 @@ impl DrawConfig {
         files.push(names::SUMMARY.to_string());
         if self.plots {
             // `shape.svg/png`: each figure in both formats.
-            for (svg, png) in [
-                (names::SHAPE_SVG, names::SHAPE_PNG),
-                (names::TORQUES_SVG, names::TORQUES_PNG),
-            ] {
-                let extension = png.rsplit('.').next().unwrap_or(png);
-                files.push(format!("{svg}/{extension}"));
-            }
+            files.extend([names::SHAPE_SVG, names::TORQUES_SVG].map(|svg| format!("{svg}/png")));
         }
         if self.report {
             files.push(names::REPORT.to_string());

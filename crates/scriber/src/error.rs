@@ -335,7 +335,6 @@ impl Error {
     pub fn within(self, section: &str) -> Error {
         let place = |key: String| match key.as_str() {
             "" => section.to_string(),
-            _ if key.starts_with('[') => format!("{section}{key}"),
             _ => format!("{section}.{key}"),
         };
         match self {

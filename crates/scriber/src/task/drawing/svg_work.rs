@@ -189,7 +189,7 @@ pub(super) fn check_nesting(svg: &str) -> std::result::Result<(), String> {
                 }
                 end += 1;
             }
-            if end > start && bytes.get(end - 1) != Some(&b'/') {
+            if bytes.get(end - 1) != Some(&b'/') {
                 depth += 1;
                 if depth > MAX_SVG_DEPTH {
                     let line = svg[..start].matches('\n').count() + 1;
