@@ -381,7 +381,7 @@ where
         };
         for &(k, stencil) in ready {
             let sample = finish_sample(task, &slots, k, stencil, &mut s, &strokes);
-            if book.complete(task, &mut summary, &slots[k % 3], &sample, &mut sink) {
+            if book.complete(task, &mut summary, &slots, k, &sample, &mut sink) {
                 stopped = true;
                 break;
             }
@@ -398,7 +398,7 @@ where
         };
         if let Some(stencil) = stencil {
             let sample = finish_sample(task, &slots, last_index, stencil, &mut s, &strokes);
-            book.complete(task, &mut summary, &slots[last_index % 3], &sample, &mut sink);
+            book.complete(task, &mut summary, &slots, last_index, &sample, &mut sink);
         }
     }
     summary.closure_error =
@@ -516,24 +516,37 @@ fn finish_sample<'a>(
 }
 
 impl Bookkeeping {
-    /// Records a finished sample and hands it to `sink`; true when `sink` stops the run.
+    /// Records finished sample `k` (its pending state in `slots`, with the samples its
+    /// rates were taken from) and hands it to `sink`; true when `sink` stops the run.
     fn complete<F>(
         &mut self,
         task: &Task,
         summary: &mut Summary,
-        p: &Pending,
+        slots: &[Pending; 3],
+        k: usize,
         sample: &Sample,
         sink: &mut F,
     ) -> bool
     where
         F: FnMut(&Sample) -> ControlFlow<()>,
     {
+        let p = &slots[k % 3];
         summary.add_sample(task, sample, &p.data);
+        // The slots hold the samples that sample k's difference quotients span (k and the
+        // nearest on either side or on one side): its rates answer to the path's demand over
+        // all of them. The node's own demand alone misses an acceleration that ends exactly
+        // at it, which its second difference still sees.
+        let demand = slots
+            .iter()
+            .filter(|other| other.index.abs_diff(k) <= 2)
+            .fold((0.0f64, 0.0f64), |(v, a), other| {
+                (v.max(other.demand.0), a.max(other.demand.1))
+            });
         self.spikes.add(
             task,
             sample,
             &p.data,
-            p.demand,
+            demand,
             p.velocity_jump,
             p.pen_down != p.leaves_down,
         );

@@ -12,8 +12,9 @@
 //! - [`FACTOR`] times the typical level, and
 //! - [`EXPLAINED_FACTOR`] times what the path itself asks through a Jacobian as well
 //!   conditioned as usual: `|v| / sigma_typ` for speeds, `(|a| + r |qd|^2) / sigma_typ` for
-//!   accelerations (`v`, `a` the ideal path's velocity and acceleration on either side of
-//!   the sample, `r |qd|^2` the size of `Jdot qd` with `r` the pen's distance from the
+//!   accelerations (`v`, `a` the ideal path's largest velocity and acceleration over the
+//!   samples the sample's difference quotients span: an acceleration ramp that ends at a
+//!   sample is still in its second difference; `r |qd|^2` the size of `Jdot qd` with `r` the pen's distance from the
 //!   base, `|qd|` capped at `|v| / sigma_typ` so that a speed spike does not explain its own
 //!   accelerations away), so the accelerations a speed profile asks for at its corners are
 //!   not spikes;
@@ -441,6 +442,70 @@ impl Channel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::task::scenario::Scenario;
+
+    /// Feeds the speed channel joint 1 speeds of 0.1 rad/s at 100 Hz (sigma_min 0.2), with
+    /// the timing's velocity jumping at sample 40 and a 1 rad/s sample at `spike_at`: ten
+    /// times the typical level but within 5x of what the path asks there (0.1 m/s through
+    /// sigma 0.2 = 0.5 rad/s), so a spike only where the waiver near a jump applies.
+    fn spikes_after_a_jump(spike_at: usize) -> Vec<Warning> {
+        let task = Scenario::report().task;
+        let data = Data::new(&task.model);
+        let mut detector = SpikeDetector::new(&task);
+        let n = task.model.dof();
+        let zeros = vec![0.0; n];
+        for k in 0..60 {
+            let mut qd = vec![0.0; n];
+            qd[0] = if k == spike_at { 1.0 } else { 0.1 };
+            let demand = if k == spike_at { 0.1 } else { 0.02 };
+            let sample = Sample {
+                index: k,
+                time: 0.01 * k as f64,
+                segment: 1,
+                stroke: 1,
+                pen_down: true,
+                q: &zeros,
+                qd: &qd,
+                qdd: &zeros,
+                tcp: Default::default(),
+                ideal: Default::default(),
+                tracking_error: 0.0,
+                orientation_error: 0.0,
+                wrench: [0.0; 6],
+                tau: &zeros,
+                tau_gravity: &zeros,
+                tau_contact: &zeros,
+                tau_inertial: &zeros,
+                manipulability: 0.1,
+                sigma_min: 0.2,
+                rank: 6,
+            };
+            detector.add(&task, &sample, &data, (demand, 0.0), k == 40, false);
+        }
+        let mut warnings = Vec::new();
+        detector.finish(&task, &mut warnings);
+        warnings
+    }
+
+    /// A difference quotient spikes up to two samples after the velocity jump it straddles:
+    /// such a sample is a spike whose cause is the segment end, at the jump's time. Three
+    /// samples after, it is judged as any other sample (and is explained by the path).
+    #[test]
+    fn the_waiver_near_a_velocity_jump_spans_the_jump_and_the_two_samples_after_it() {
+        for spike_at in [40, 41, 42] {
+            let warnings = spikes_after_a_jump(spike_at);
+            let [Warning::Spike {
+                peak_time, causes, ..
+            }] = warnings.as_slice()
+            else {
+                panic!("spike at sample {spike_at}: {warnings:#?}")
+            };
+            assert!((peak_time - 0.01 * spike_at as f64).abs() < 1e-12);
+            assert_eq!(causes, &[SpikeCause::SegmentBoundary { time: 0.4 }]);
+        }
+        assert!(spikes_after_a_jump(43).is_empty());
+        assert!(spikes_after_a_jump(39).is_empty());
+    }
 
     /// The histogram's median is the sample median to within its bin (1/32 decade), and
     /// zero when most values are zero.

@@ -262,15 +262,29 @@ fn the_reports_start_singularity_is_warned_from_the_first_sample_without_a_spike
     assert!(spike_warnings(&summary).is_empty(), "{:#?}", summary.warnings);
 }
 
-/// The 7-joint Panda example (full dynamics, speed profile with acceleration corners) is
-/// well conditioned throughout: the corners' accelerations are what the path asks and are
-/// not spikes.
+/// No example warns of a spike: they are well conditioned throughout, and the accelerations
+/// their speed profiles ask for (the Panda's corners, the UR5's ramps, whose ends fall on a
+/// sample whose second difference still sees the ramp) are what the path asks.
 #[test]
-fn the_panda_example_has_no_spike() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/whiteboard-panda.toml");
-    let s = Scenario::load(&path).unwrap();
-    let summary = simulate(&s.task, |_| ControlFlow::Continue(())).unwrap();
-    assert!(spike_warnings(&summary).is_empty(), "{:#?}", summary.warnings);
+fn no_example_warns_of_a_spike() {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let mut paths: Vec<_> = std::fs::read_dir(&examples)
+        .unwrap()
+        .map(|entry| entry.unwrap().path())
+        .filter(|path| path.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    paths.sort();
+    assert!(paths.len() >= 7, "{paths:?}");
+    for path in paths {
+        let s = Scenario::load(&path).unwrap();
+        let summary = simulate(&s.task, |_| ControlFlow::Continue(())).unwrap();
+        assert!(
+            spike_warnings(&summary).is_empty(),
+            "{}: {:#?}",
+            path.display(),
+            summary.warnings
+        );
+    }
 }
 
 /// The warning's JSON carries its fields with their units.
