@@ -29,6 +29,12 @@ pub struct SummaryJson<'a> {
     rated_torque: &'a [Option<f64>],
     torque_margin: Vec<Option<f64>>,
     torque_utilisation: Vec<Option<f64>>,
+    /// Speed limit a joint (rad/s or m/s; `null`: none known).
+    speed_limit: &'a [Option<f64>],
+    /// Each joint's largest `|qd|`, signed, and when.
+    speed_peak: Vec<PeakJson>,
+    /// `|speed_peak| / speed_limit`.
+    speed_utilisation: Vec<Option<f64>>,
     joint_limit_margin: Vec<Option<f64>>,
     tracking: TrackingJson,
     singularity: SingularityJson,
@@ -72,6 +78,16 @@ impl<'a> SummaryJson<'a> {
             rated_torque: &summary.rated,
             torque_margin: summary.torque_margin(),
             torque_utilisation: summary.torque_utilisation(),
+            speed_limit: &summary.speed_limits,
+            speed_peak: summary
+                .speed_peaks
+                .iter()
+                .map(|p| PeakJson {
+                    value: p.value,
+                    at: WhenJson::new(&p.at),
+                })
+                .collect(),
+            speed_utilisation: summary.speed_utilisation(),
             joint_limit_margin: joint_limit_margins(&task.model, summary),
             tracking: TrackingJson {
                 max_error: summary.max_tracking_error,
@@ -203,6 +219,13 @@ impl ViolationJson {
 }
 
 #[derive(Serialize)]
+struct PeakJson {
+    value: f64,
+    #[serde(flatten)]
+    at: WhenJson,
+}
+
+#[derive(Serialize)]
 struct WhenJson {
     time_s: f64,
     segment: usize,
@@ -238,6 +261,7 @@ fn force_status(force: Option<f64>) -> &'static str {
 struct VerdictJson {
     feasible: bool,
     limiting_joint: Option<LimitingJointJson>,
+    limiting_speed: Option<LimitingSpeedJson>,
     first_violations: FirstViolations,
     force_headroom: Option<HeadroomJson>,
     force_headroom_per_joint: Vec<JointHeadroomJson>,
@@ -262,6 +286,15 @@ impl VerdictJson {
                 set_by_spike: j.set_by_spike(),
                 peak_without_inertia: j.peak_without_inertia,
                 spike: j.in_spike,
+            }),
+            limiting_speed: verdict.limiting_speed.map(|j| LimitingSpeedJson {
+                joint: j.joint,
+                peak: j.peak,
+                limit: j.limit,
+                share: j.share,
+                time_s: j.at.time,
+                segment: j.at.segment,
+                stroke: j.at.stroke,
             }),
             first_violations: FirstViolations(
                 verdict
@@ -348,6 +381,19 @@ struct LimitingJointJson {
     set_by_spike: bool,
     peak_without_inertia: f64,
     spike: Option<InSpike>,
+}
+
+/// The joint nearest its speed limit (`share = |peak| / limit`; the same path timed
+/// `1 / share` times faster brings it to the limit).
+#[derive(Serialize)]
+struct LimitingSpeedJson {
+    joint: usize,
+    peak: f64,
+    limit: f64,
+    share: f64,
+    time_s: f64,
+    segment: usize,
+    stroke: usize,
 }
 
 /// The first violation of each kind, keyed by the kind's machine name, in verdict order.

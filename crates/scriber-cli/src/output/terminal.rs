@@ -1,4 +1,4 @@
-//! The terminal's view of a run: the header, the verdict, the per-joint torque table, the
+//! The terminal's view of a run: the header, the verdict, the per-joint torque and speed tables, the
 //! tracking, joint-limit and stroke lines, and the warnings (on standard error).
 
 use super::run::DrawRun;
@@ -49,6 +49,25 @@ pub fn print_summary(run: &DrawRun) {
             summary.rated[i].map_or("-".into(), |r| format!("{r:.1}")),
             margin[i].map_or("-".into(), |m| format!("{m:.3}")),
             usage[i].map_or("-".into(), |u| format!("{:.1}%", u * 100.0)),
+        );
+    }
+    println!();
+    // Speed use beside torque use: where a joint's speed, not its torque, bounds the timing.
+    println!(
+        "{:>5} {:>10} {:>10} {:>8} {:>6}",
+        "joint", "peak |qd|", "at t (s)", "limit", "use"
+    );
+    let speed_usage = summary.speed_utilisation();
+    for (i, joint) in task.model.joints().iter().enumerate() {
+        let peak = &summary.speed_peaks[i];
+        println!(
+            "{:>5} {:>10.4} {:>10.3} {:>8} {:>6}  {}",
+            i + 1,
+            peak.value.abs(),
+            peak.at.time,
+            summary.speed_limits[i].map_or("-".into(), |l| format!("{l:.3}")),
+            speed_usage[i].map_or("-".into(), |u| format!("{:.1}%", u * 100.0)),
+            joint.kind.speed_unit()
         );
     }
     println!();

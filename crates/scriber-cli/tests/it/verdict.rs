@@ -313,3 +313,69 @@ fn every_example_keeps_its_ratings_at_its_headroom_force() {
     }
     assert!(checked >= 3, "{checked} examples with a bounded headroom");
 }
+
+/// Speed use: `summary.json`'s peak `|qd|` of each joint and its time are the CSV's, its
+/// speed limits are the URDF's `velocity` attributes (read here from the file), the use is
+/// their ratio, and the limiting speed (in the verdict and printed) is the joint that uses
+/// most, with the factor the same path could be timed faster, rounded down.
+#[test]
+fn speed_use_is_the_csv_peak_speed_over_the_urdf_speed_limit() {
+    let example = crate::common::examples_dir().join("ur5-urdf-pen.toml");
+    let run = draw_run(&[path_arg(&example).as_str(), "--no-plots", "--no-report"]);
+    assert_success(&run.output);
+    let urdf = std::fs::read_to_string(crate::common::examples_dir().join("urdf/ur5_robot.urdf")).unwrap();
+    let limits: Vec<f64> = urdf
+        .split("velocity=\"")
+        .skip(1)
+        .map(|rest| rest.split('"').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(limits.len(), 6, "{limits:?}");
+    let summary = run.summary();
+    assert_eq!(numbers(&summary["speed_limit"]), limits);
+    let table = run.table();
+    let time = table.column("time_s");
+    let mut shares = Vec::new();
+    for (j, limit) in limits.iter().enumerate() {
+        let column = format!("qd{}_rad_s", j + 1);
+        let (row, peak) = (0..table.rows.len())
+            .map(|r| (r, table.value(r, &column)))
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .unwrap();
+        let json = &summary["speed_peak"][j];
+        let value = json["value"].as_f64().unwrap();
+        assert!(close(value, peak, 1e-15), "joint {}: {value} vs {peak}", j + 1);
+        let at: f64 = table.rows[row][time].parse().unwrap();
+        assert!(
+            close(json["time_s"].as_f64().unwrap(), at, 1e-12),
+            "joint {}",
+            j + 1
+        );
+        let share = numbers(&summary["speed_utilisation"])[j];
+        assert!(close(share, peak.abs() / limit, 1e-14), "joint {}", j + 1);
+        shares.push(share);
+    }
+    let most = (0..6).max_by(|&a, &b| shares[a].total_cmp(&shares[b])).unwrap();
+    let limiting = &summary["verdict"]["limiting_speed"];
+    assert_eq!(limiting["joint"].as_u64(), Some(most as u64 + 1));
+    assert_eq!(limiting["share"].as_f64(), Some(shares[most]));
+    let stdout = stdout_of(&run.output);
+    let faster = (100.0 / shares[most]).floor() / 100.0;
+    let line = format!(
+        "limiting speed: joint {} at {:.1}% of its speed limit ({:.4} of {:.4})",
+        most + 1,
+        shares[most] * 100.0,
+        limiting["peak"].as_f64().unwrap(),
+        limits[most]
+    );
+    assert!(stdout.contains(&line), "{line}\n{stdout}");
+    assert!(
+        stdout.contains(&format!(
+            "the same path timed up to {faster:.2}x faster stays within it"
+        )),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("joint  peak |qd|   at t (s)    limit    use"),
+        "{stdout}"
+    );
+}

@@ -22,6 +22,13 @@ impl JointKind {
             JointKind::Prismatic => "m",
         }
     }
+    /// The unit of the joint's speed (`rad/s` or `m/s`).
+    pub fn speed_unit(self) -> &'static str {
+        match self {
+            JointKind::Revolute => "rad/s",
+            JointKind::Prismatic => "m/s",
+        }
+    }
     /// The unit of the joint's effort (`N m` or `N`).
     pub fn effort_unit(self) -> &'static str {
         match self {

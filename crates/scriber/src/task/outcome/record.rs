@@ -84,6 +84,11 @@ impl Summary {
                 *peak = Peak { value: tau, at: when };
             }
         }
+        for (peak, &qd) in self.speed_peaks.iter_mut().zip(sample.qd) {
+            if qd.abs() > peak.value.abs() || self.samples == 0 {
+                *peak = Peak { value: qd, at: when };
+            }
+        }
         for (i, peak) in self.peaks_without_inertia.iter_mut().enumerate() {
             *peak = peak.max((sample.tau[i] - sample.tau_inertial[i]).abs());
         }

@@ -4,10 +4,10 @@ pub use super::violation::{Violation, ViolationKind, When};
 use super::warning::Warning;
 use crate::model::Model;
 
-/// The largest magnitude of a joint's torque and when it happened.
+/// The largest magnitude of a joint's torque (or speed) and when it happened.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Peak {
-    /// The torque at the peak, signed, N m (N).
+    /// The torque at the peak, signed, N m (N); or the speed, rad/s (m/s).
     pub value: f64,
     /// When.
     pub at: When,
@@ -182,6 +182,8 @@ pub struct Summary {
     pub velocity: JointStats,
     /// Rated torque a joint, where known.
     pub rated: Vec<Option<f64>>,
+    /// Speed limit a joint, rad/s (m/s), where known.
+    pub speed_limits: Vec<Option<f64>>,
     /// Largest distance between the pen and the ideal path, m, and when.
     pub max_tracking_error: f64,
     /// Time of the largest tracking error, s.
@@ -222,6 +224,8 @@ pub struct Summary {
     pub warnings: Vec<Warning>,
     /// The largest `|tau|` of each joint and when it happened.
     pub torque_peaks: Vec<Peak>,
+    /// The largest `|qd|` of each joint and when it happened.
+    pub speed_peaks: Vec<Peak>,
     /// The largest `|tau - tau_inertial|` of each joint (gravity and contact alone): what
     /// the peak would be without inertial torques, so the verdict can tell a peak the
     /// dynamics set from one the drawing sets.
@@ -251,6 +255,7 @@ impl Summary {
             position: JointStats::new(n),
             velocity: JointStats::new(n),
             rated: model.rated_torques(),
+            speed_limits: model.joints().iter().map(|j| j.max_velocity).collect(),
             max_tracking_error: 0.0,
             max_tracking_error_time: 0.0,
             max_wall_distance: 0.0,
@@ -269,6 +274,7 @@ impl Summary {
             violations: Vec::new(),
             warnings: Vec::new(),
             torque_peaks: vec![Peak::default(); n],
+            speed_peaks: vec![Peak::default(); n],
             peaks_without_inertia: vec![0.0; n],
             headroom: model
                 .rated_torques()
@@ -337,6 +343,15 @@ impl Summary {
             .iter()
             .zip(&self.rated)
             .map(|(p, r)| r.map(|r| p / r))
+            .collect()
+    }
+
+    /// Peak speed as a fraction of the speed limit.
+    pub fn speed_utilisation(&self) -> Vec<Option<f64>> {
+        self.speed_peaks
+            .iter()
+            .zip(&self.speed_limits)
+            .map(|(p, limit)| limit.map(|limit| p.value.abs() / limit))
             .collect()
     }
 

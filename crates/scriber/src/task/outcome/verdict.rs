@@ -151,6 +151,24 @@ impl LimitingJoint {
     }
 }
 
+/// The joint with the largest peak speed as a share of its speed limit. Joint speeds scale
+/// with the timing: the same path timed `1 / share` times faster (every speed,
+/// acceleration and duration scaled alike) brings this joint to its limit and keeps the
+/// others within theirs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LimitingSpeed {
+    /// 1-based joint.
+    pub joint: usize,
+    /// Its speed at the peak, signed, rad/s (m/s).
+    pub peak: f64,
+    /// Its speed limit, rad/s (m/s).
+    pub limit: f64,
+    /// `|peak| / limit`.
+    pub share: f64,
+    /// When the peak happened.
+    pub at: When,
+}
+
 /// The largest pressing force within every rating.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Headroom {
@@ -194,6 +212,8 @@ pub struct Verdict {
     pub feasible: bool,
     /// The joint closest to (or furthest past) its rating; `None` without ratings.
     pub limiting_joint: Option<LimitingJoint>,
+    /// The joint closest to (or furthest past) its speed limit; `None` without limits.
+    pub limiting_speed: Option<LimitingSpeed>,
     /// The earliest violation of each kind that occurred, in [`ViolationKind::ALL`]'s order.
     pub first_violations: Vec<Violation>,
     /// For each of `first_violations`, the spike episode it falls inside, if any.
@@ -231,6 +251,24 @@ impl Verdict {
                 in_spike: InSpike::containing(summary, j.at.time),
                 ..j
             });
+        let limiting_speed = summary
+            .speed_peaks
+            .iter()
+            .zip(&summary.speed_limits)
+            .enumerate()
+            .filter_map(|(i, (peak, limit))| {
+                limit.map(|limit| LimitingSpeed {
+                    joint: i + 1,
+                    peak: peak.value,
+                    limit,
+                    share: peak.value.abs() / limit,
+                    at: peak.at,
+                })
+            })
+            .fold(None, |best: Option<LimitingSpeed>, j| match best {
+                Some(b) if b.share >= j.share => Some(b),
+                _ => Some(j),
+            });
         let first_violations: Vec<Violation> = ViolationKind::ALL
             .iter()
             .filter_map(|&kind| {
@@ -252,6 +290,7 @@ impl Verdict {
         Verdict {
             feasible: summary.violations.is_empty(),
             limiting_joint,
+            limiting_speed,
             first_violations,
             first_violations_in_spike,
             headroom,
@@ -269,7 +308,7 @@ impl Verdict {
     }
 
     /// What the verdict found, one [`VerdictDetail`] an item, in the order the terminal
-    /// prints them: the limiting joint, the first violation of each kind, the force headroom,
+    /// prints them: the limiting joint, the limiting speed, the first violation of each kind, the force headroom,
     /// the pressing each joint needs, the closest link to the wall.
     pub fn details(&self, summary: &Summary) -> Vec<VerdictDetail> {
         let mut details = Vec::new();
@@ -306,6 +345,35 @@ impl Verdict {
                 text.push_str(&format!(", {}{verdict}", spike.clause()));
             }
             push("limiting joint".to_string(), text);
+        }
+        if let Some(j) = &self.limiting_speed {
+            // Rounded so that the printed factor holds: down for "up to", up for "at least".
+            let faster = if j.share > 1.0 {
+                format!(
+                    "; the path needs timing at least {:.2}x slower to stay within it",
+                    (j.share * 100.0).ceil() / 100.0
+                )
+            } else if j.share > 0.0 {
+                format!(
+                    "; the same path timed up to {:.2}x faster stays within it",
+                    (100.0 / j.share).floor() / 100.0
+                )
+            } else {
+                String::new()
+            };
+            push(
+                "limiting speed".to_string(),
+                format!(
+                    "joint {} at {:.1}% of its speed limit ({:.4} of {:.4}) at t = {:.3} s, segment {}, stroke {}{faster}",
+                    j.joint,
+                    j.share * 100.0,
+                    j.peak,
+                    j.limit,
+                    j.at.time,
+                    j.at.segment,
+                    j.at.stroke
+                ),
+            );
         }
         for (k, v) in self.first_violations.iter().enumerate() {
             let who = match v.kind {

@@ -258,3 +258,59 @@ fn link_radii_from_robot_files_and_scenarios_and_their_errors() {
         "{err}"
     );
 }
+
+/// Joint speeds scale with the timing: the report's arch timed `1 / share` times faster
+/// (open-loop Euler visits the same joint positions, `q += dt J^+ v` with `dt v` unchanged)
+/// brings the limiting-speed joint exactly to its limit (round-off of `dt v`, 1e-12
+/// relative with margin), at the same sample scaled in time, and every joint's speed use
+/// grows by the same factor.
+#[test]
+fn the_limiting_speed_is_reached_by_the_path_timed_one_over_its_share_faster() {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let text = std::fs::read_to_string(examples.join("report.toml")).unwrap();
+    let load = |text: &str| Scenario::from_str(text, "report.toml", &examples, "report").unwrap();
+    let slow = run(&load(&text).task);
+    let speed = Verdict::of(&slow)
+        .limiting_speed
+        .expect("the UR3 has speed limits");
+    // The largest share of every joint's peak |qd| (recomputed here) over its limit.
+    let shares: Vec<f64> = slow
+        .velocity
+        .peak()
+        .iter()
+        .zip(&slow.speed_limits)
+        .map(|(peak, limit)| peak / limit.unwrap())
+        .collect();
+    let best = (0..shares.len())
+        .max_by(|&a, &b| shares[a].total_cmp(&shares[b]))
+        .unwrap();
+    assert_eq!(speed.joint, best + 1);
+    assert_eq!(speed.share, shares[best]);
+    assert!(speed.share > 0.0 && speed.share < 0.1, "{}", speed.share);
+
+    let duration = 40.0 * speed.share;
+    let fast = text.replace(
+        "segment_duration = 40.0",
+        &format!("segment_duration = {duration:?}"),
+    );
+    assert_ne!(fast, text);
+    let fast = run(&load(&fast).task);
+    let at_limit = Verdict::of(&fast).limiting_speed.unwrap();
+    assert_eq!(at_limit.joint, speed.joint);
+    assert!((at_limit.share - 1.0).abs() < 1e-12, "{}", at_limit.share);
+    assert!(
+        (at_limit.at.time - speed.at.time * speed.share).abs() < 1e-9,
+        "{} vs {}",
+        at_limit.at.time,
+        speed.at.time * speed.share
+    );
+    for (k, (new, old)) in fast.speed_utilisation().iter().zip(&shares).enumerate() {
+        let new = new.unwrap();
+        assert!(
+            (new - old / speed.share).abs() < 1e-12,
+            "joint {}: {new} vs {}",
+            k + 1,
+            old / speed.share
+        );
+    }
+}
