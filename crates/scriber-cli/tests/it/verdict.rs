@@ -379,3 +379,51 @@ fn speed_use_is_the_csv_peak_speed_over_the_urdf_speed_limit() {
         "{stdout}"
     );
 }
+
+/// An out-of-reach drawing names what put it there. A wall point given in millimetres lies
+/// beyond the reach itself: the error is about `wall.point`, placed at its line, with the
+/// point's distance and the hint that lengths are metres. A wall point within reach with a
+/// drawing 100 m wide: the error is about `drawing`, with the point's distance along the wall.
+#[test]
+fn an_out_of_reach_drawing_names_the_key_that_put_it_there() {
+    let example = std::fs::read_to_string(crate::common::examples_dir().join("ur5-urdf-pen.toml")).unwrap();
+    let urdf = crate::common::examples_dir().join("urdf/ur5_robot.urdf");
+    let example = example.replace("\"urdf/ur5_robot.urdf\"", &format!("{:?}", path_arg(&urdf)));
+    let millimetres = example.replace("point = [0.55, 0.13, 0.45]", "point = [550, 130, 450]");
+    assert_ne!(millimetres, example);
+    let line = 1 + millimetres
+        .lines()
+        .position(|l| l.starts_with("point = "))
+        .unwrap();
+    let (_dir, path) = scenario_file("mm.toml", &millimetres);
+    let run = draw_run(&[&path, "--no-plots"]);
+    // |(550, 130, 450) - (0, 0, 0.0892)| by hand: sqrt(550^2 + 130^2 + 449.9108^2) m.
+    let distance = (550f64.powi(2) + 130f64.powi(2) + 449.9108f64.powi(2)).sqrt();
+    assert_input_error(
+        &run.output,
+        &[
+            &format!("mm.toml:{line}:"),
+            "wall.point: out of reach",
+            &format!("wall.point (550.0000, 130.0000, 450.0000) m itself is {distance:.4} m from there"),
+            "move the wall closer",
+            "lengths are in metres",
+        ],
+    );
+    let wide = example.replace("width = 0.1\n", "width = 100.0\n");
+    assert_ne!(wide, example);
+    let (_dir, path) = scenario_file("wide.toml", &wide);
+    let run = draw_run(&[&path, "--no-plots"]);
+    assert_input_error(
+        &run.output,
+        &[
+            "drawing: out of reach",
+            "(99.9500, 0.0500) m on the wall",
+            "99.9500 m along the wall from its point: move the wall or the drawing closer",
+        ],
+    );
+    assert!(
+        !stderr_of(&run.output).contains("wall.point"),
+        "{}",
+        stderr_of(&run.output)
+    );
+}

@@ -287,7 +287,10 @@ fn a_huge_radius_is_blamed_on_its_key_the_drawing_size_or_reach() {
     // A wall placed in millimetres is a thousand reaches away: the message says lengths are
     // metres; a drawing just out of reach does not get that hint.
     let millimetres = "[start]\non_wall = true\n[wall]\npoint = [-550, -130, 450]\n";
-    let err = refused(millimetres, &["drawing", "out of reach", "lengths are in metres"]);
+    let err = refused(
+        millimetres,
+        &["wall.point: out of reach", "lengths are in metres"],
+    );
     assert!(err.contains("millimetres"), "{err}");
     let near = refused(&circle("10", with_point), &["out of reach"]);
     assert!(!near.contains("lengths are in metres"), "{near}");

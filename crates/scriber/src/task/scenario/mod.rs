@@ -96,6 +96,7 @@ use crate::task::redundancy::NullSpace;
 use crate::task::report_replica::{report_arch, report_start};
 use crate::task::simulate::{Contact, Dynamics, Integrator, Task};
 use crate::task::timing::Timing;
+use crate::task::wall::reach::WallPlacement;
 use crate::task::Wall;
 use serde::Deserialize;
 use std::path::Path as FsPath;
@@ -242,7 +243,12 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
     let (start, wall, pen_start) =
         start::start_and_wall(&model, &file.start, &file.wall, &strokes, &mut notes)?;
     let path = drawing::drawing_path(&file.drawing, strokes, pen_start)?;
-    crate::task::wall::reach::check_reach(&model, &wall, &path)?;
+    let placement = if file.wall.point.is_some() {
+        WallPlacement::Given
+    } else {
+        WallPlacement::ThroughStart
+    };
+    crate::task::wall::reach::check_reach(&model, &wall, &path, placement)?;
     let schedule = timing::timing(&file.timing, &path)?;
     let contact = solver::contact(&file.contact)?;
     let (solve, integrator, tracking_tolerance) = solver::solver(&file.solver, &schedule)?;

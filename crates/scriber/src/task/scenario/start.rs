@@ -12,6 +12,7 @@ use crate::task::drawing::{Point2, Segment, CONNECT_TOLERANCE};
 use crate::task::ik::{self, IkTarget};
 use crate::task::order::PenStart;
 use crate::task::report_replica::report_start;
+use crate::task::wall::reach::WallPlacement;
 use crate::task::Wall;
 
 /// Start joints, the wall, and where the pen starts relative to the drawing (see the
@@ -54,7 +55,7 @@ pub(super) fn start_and_wall(
         let wall = Wall::new(Vec3::from(point), normal, up).map_err(|e| e.within("wall"))?;
         wall_faces_base(model, &wall, true)?;
         // Before the inverse kinematics, whose failure would say less.
-        crate::task::wall::reach::check_reach_of_strokes(model, &wall, strokes)?;
+        crate::task::wall::reach::check_reach_of_strokes(model, &wall, strokes, WallPlacement::Given)?;
         let q = start_on_wall(model, start, &wall, first_point, notes)?;
         Ok((q, wall, PenStart::FirstStroke))
     } else {

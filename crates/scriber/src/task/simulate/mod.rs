@@ -64,6 +64,7 @@ use crate::spatial::rotation::{angle_between, orientation_error};
 use crate::task::ik::{SolveInfo, SolveScratch};
 use crate::task::outcome::summary::Summary;
 use crate::task::timing::{PathState, Schedule};
+use crate::task::wall::reach::WallPlacement;
 use std::ops::ControlFlow;
 
 pub mod spike;
@@ -233,7 +234,7 @@ where
     let model = &task.model;
     let n = model.dof();
     model.check_dimension("start", &task.start)?;
-    crate::task::wall::reach::check_reach(model, &task.wall, &task.path)?;
+    crate::task::wall::reach::check_reach(model, &task.wall, &task.path, WallPlacement::Given)?;
     let mut s = Scratch {
         probe: Data::new(model),
         solve: SolveScratch::new(n),

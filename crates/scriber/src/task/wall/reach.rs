@@ -147,14 +147,28 @@ fn farthest_of<'a>(
     worst
 }
 
+/// Where the wall's point came from, which decides what an out-of-reach drawing blames.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WallPlacement {
+    /// Given (the scenario's `wall.point`): when it lies beyond the reach itself, it is what
+    /// put the drawing out of reach.
+    Given,
+    /// Put through the start pose's pen tip, within reach: the drawing's own extent on the
+    /// wall is to blame.
+    ThroughStart,
+}
+
 /// Fails when part of the drawing is certainly out of reach, naming the stroke (in drawing
-/// order), the segment, the point and how far out it is.
+/// order), the segment, the point, how far out it is, and what put it there.
 ///
 /// # Errors
-/// [`Error::InvalidScenario`] for `drawing`.
-pub fn check_reach(model: &Model, wall: &Wall, path: &Path) -> Result<()> {
+/// [`Error::InvalidScenario`] for `wall.point` when a given wall point lies beyond the reach
+/// itself, else for `drawing`.
+pub fn check_reach(model: &Model, wall: &Wall, path: &Path, placement: WallPlacement) -> Result<()> {
     out_of_reach_error(
         model,
+        wall,
+        placement,
         farthest_out_of_reach(model, wall, path),
         "in drawing order",
     )
@@ -165,10 +179,17 @@ pub fn check_reach(model: &Model, wall: &Wall, path: &Path) -> Result<()> {
 /// the start pose.
 ///
 /// # Errors
-/// [`Error::InvalidScenario`] for `drawing`.
-pub fn check_reach_of_strokes(model: &Model, wall: &Wall, strokes: &[Vec<Segment>]) -> Result<()> {
+/// As [`check_reach`].
+pub fn check_reach_of_strokes(
+    model: &Model,
+    wall: &Wall,
+    strokes: &[Vec<Segment>],
+    placement: WallPlacement,
+) -> Result<()> {
     out_of_reach_error(
         model,
+        wall,
+        placement,
         farthest_out_of_reach_of_strokes(model, wall, strokes),
         "in file order",
     )
@@ -179,17 +200,41 @@ pub fn check_reach_of_strokes(model: &Model, wall: &Wall, strokes: &[Vec<Segment
 /// placement some tenths of a reach.
 const MILLIMETRE_HINT: f64 = 10.0;
 
-fn out_of_reach_error(model: &Model, out: Option<OutOfReach>, order: &str) -> Result<()> {
+fn out_of_reach_error(
+    model: &Model,
+    wall: &Wall,
+    placement: WallPlacement,
+    out: Option<OutOfReach>,
+    order: &str,
+) -> Result<()> {
     match out {
         None => Ok(()),
         Some(out) => {
             let sphere = ReachSphere::of(model);
+            let wall_distance = (wall.point - sphere.center).norm();
+            let (field, cause, remedy) = if placement == WallPlacement::Given && wall_distance > out.reach {
+                let p = wall.point;
+                (
+                    "wall.point",
+                    format!(
+                        "; wall.point ({:.4}, {:.4}, {:.4}) m itself is {wall_distance:.4} m from there",
+                        p.x, p.y, p.z
+                    ),
+                    "move the wall closer",
+                )
+            } else {
+                let along = (out.point[0].powi(2) + out.point[1].powi(2)).sqrt();
+                (
+                    "drawing",
+                    format!(", {along:.4} m along the wall from its point"),
+                    "move the wall or the drawing closer, or make it smaller",
+                )
+            };
             Err(Error::InvalidScenario {
-                field: "drawing".into(),
+                field: field.into(),
                 problem: format!(
                     "out of reach: stroke {} ({order}), segment {}, point ({:.4}, {:.4}) m on the wall is at least \
-                     {:.1} mm beyond what {} can reach ({:.4} m from ({:.4}, {:.4}, {:.4}) m): move the wall or the \
-                     drawing closer, or make it smaller{}",
+                     {:.1} mm beyond what {} can reach ({:.4} m from ({:.4}, {:.4}, {:.4}) m){cause}: {remedy}{}",
                     out.stroke,
                     out.segment,
                     out.point[0],
@@ -201,8 +246,7 @@ fn out_of_reach_error(model: &Model, out: Option<OutOfReach>, order: &str) -> Re
                     sphere.center.y,
                     sphere.center.z,
                     if out.beyond > MILLIMETRE_HINT * out.reach {
-                        " (lengths are in metres: a drawing this far out usually has a length given in \
-                         millimetres)"
+                        " (lengths are in metres: was one given in millimetres?)"
                     } else {
                         ""
                     }
