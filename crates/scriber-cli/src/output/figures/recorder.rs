@@ -113,6 +113,15 @@ impl FigureRecorder {
                 per_joint: torques.part(s),
             });
         }
+        let segments = &task.path.segments;
+        let stroke_start_times: Vec<f64> = if task.path.stroke_count() > 1 {
+            (0..segments.len())
+                .filter(|&k| segments[k].pen_down() && (k == 0 || !segments[k - 1].pen_down()))
+                .map(|k| task.schedule.segments[k].start_time)
+                .collect()
+        } else {
+            Vec::new()
+        };
         let title = format!("{} on {}: joint torques", scenario.name, task.model.name());
         write_torques(
             &out.join(names::TORQUES_SVG),
@@ -125,6 +134,7 @@ impl FigureRecorder {
                 units: &units,
                 rated: &rated,
                 segment_boundaries: &task.schedule.boundaries(),
+                stroke_starts: &stroke_start_times,
             },
         )?;
         Ok(())

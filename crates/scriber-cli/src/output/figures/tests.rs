@@ -17,6 +17,7 @@ fn rejects_empty_input_and_names_the_path() {
         units: &[],
         rated: &[],
         segment_boundaries: &[],
+        stroke_starts: &[],
     };
     let err = format!("{:#}", write_torques(&svg, &png, &plot).unwrap_err());
     assert!(err.contains("empty.svg"), "{err}");
@@ -57,6 +58,7 @@ fn survives_non_finite_and_constant_data() {
         units: &["N"],
         rated: &[Some(f64::NAN)],
         segment_boundaries: &[f64::NAN, 10.0, 1e9],
+        stroke_starts: &[],
     };
     let svg = dir.path().join("odd.svg");
     let png = dir.path().join("odd.png");
@@ -143,6 +145,7 @@ fn big_inputs_are_quick() {
         units: &["N m"],
         rated: &[Some(1.5)],
         segment_boundaries: &[],
+        stroke_starts: &[],
     };
     let start = std::time::Instant::now();
     write_torques(&dir.path().join("b.svg"), &dir.path().join("b.png"), &plot).unwrap();
@@ -252,6 +255,7 @@ fn torque_figures_return_on_degenerate_ranges() {
                 units: &["N m"],
                 rated: &[Some(amplitude)],
                 segment_boundaries: &boundaries,
+                stroke_starts: &[],
             };
             let _ = write_torques(&dir.path().join("t.svg"), &dir.path().join("t.png"), &plot);
         });

@@ -52,8 +52,26 @@ pub struct TorquePlot<'a> {
     /// panel title instead.
     pub rated: &'a [Option<f64>],
     /// Times in s where a drawing segment starts or ends: thin vertical grey
-    /// lines.
+    /// lines, when there are at most [`MAX_TIME_LINES`] of them.
     pub segment_boundaries: &'a [f64],
+    /// Times in s where a stroke starts (empty for a single stroke): drawn
+    /// instead of too many segment boundaries, as lines when few, else as
+    /// ticks along each panel's top edge.
+    pub stroke_starts: &'a [f64],
+}
+
+/// Vertical lines a panel takes before they hide the curves (a panel is some
+/// 500 px wide: 48 lines leave about 10 px between them on average).
+pub const MAX_TIME_LINES: usize = 48;
+
+/// How the run's segments or strokes are marked along the time axis.
+#[derive(Debug, Clone, PartialEq)]
+enum TimeMarks {
+    None,
+    /// Full-height grey lines at these times.
+    Lines(Vec<f64>),
+    /// Short ticks at the top edge at these times.
+    Ticks(Vec<f64>),
 }
 
 /// Writes the joint-torque figure as SVG to `svg_path` and as PNG to
@@ -98,7 +116,7 @@ struct TorqueFigure {
     size: (u32, u32),
     grid: (usize, usize),
     x_range: (f64, f64),
-    boundaries: Vec<f64>,
+    marks: TimeMarks,
     series_labels: Vec<String>,
     panels: Vec<Panel>,
 }
@@ -159,12 +177,32 @@ fn prepare_torques(plot: &TorquePlot) -> Result<TorqueFigure> {
         bail!("no finite sample time");
     };
     let x_range = if t1 > t0 { (t0, t1) } else { (t0 - 0.5, t0 + 0.5) };
-    let boundaries: Vec<f64> = plot
-        .segment_boundaries
-        .iter()
-        .copied()
-        .filter(|t| t.is_finite() && *t >= x_range.0 && *t <= x_range.1)
-        .collect();
+    let within = |times: &[f64]| -> Vec<f64> {
+        times
+            .iter()
+            .copied()
+            .filter(|t| t.is_finite() && *t >= x_range.0 && *t <= x_range.1)
+            .collect()
+    };
+    let (boundaries, stroke_starts) = (within(plot.segment_boundaries), within(plot.stroke_starts));
+    let (marks, marks_note) = if !boundaries.is_empty() && boundaries.len() <= MAX_TIME_LINES {
+        (
+            TimeMarks::Lines(boundaries),
+            Some("grey verticals: segment boundaries"),
+        )
+    } else if !stroke_starts.is_empty() && stroke_starts.len() <= MAX_TIME_LINES {
+        (
+            TimeMarks::Lines(stroke_starts),
+            Some("grey verticals: stroke starts"),
+        )
+    } else if !stroke_starts.is_empty() {
+        (
+            TimeMarks::Ticks(stroke_starts),
+            Some("grey ticks at the top: stroke starts"),
+        )
+    } else {
+        (TimeMarks::None, None)
+    };
 
     // Largest magnitude in the figure: a joint whose values are all smaller
     // than a billionth of it is zero up to rounding, and is drawn as zero
@@ -267,9 +305,7 @@ fn prepare_torques(plot: &TorquePlot) -> Result<TorqueFigure> {
         (true, false) => notes.push("dashed red: rated torque"),
         _ => {}
     }
-    if !boundaries.is_empty() {
-        notes.push("grey verticals: segment boundaries");
-    }
+    notes.extend(marks_note);
     let cols = match n {
         1..=3 => 1,
         4..=8 => 2,
@@ -283,7 +319,7 @@ fn prepare_torques(plot: &TorquePlot) -> Result<TorqueFigure> {
         size: (TORQUE_WIDTH, height),
         grid: (rows, cols),
         x_range,
-        boundaries,
+        marks,
         series_labels: plot.series.iter().map(|s| s.label.to_string()).collect(),
         panels,
     })
@@ -443,10 +479,16 @@ fn draw_panel<DB: DrawingBackend>(
         .y_label_formatter(&|v| yf.label(*v))
         .draw()?;
 
+    let (times, bottom) = match &fig.marks {
+        TimeMarks::None => (&[][..], y1),
+        TimeMarks::Lines(times) => (&times[..], y0),
+        // A rug along the top edge, 4% of the panel's height.
+        TimeMarks::Ticks(times) => (&times[..], y1 - 0.04 * (y1 - y0)),
+    };
     chart.draw_series(
-        fig.boundaries
+        times
             .iter()
-            .map(|t| PathElement::new(vec![(*t, y0), (*t, y1)], BOUNDARY_COLOR.stroke_width(1))),
+            .map(|t| PathElement::new(vec![(*t, bottom), (*t, y1)], BOUNDARY_COLOR.stroke_width(1))),
     )?;
 
     let rated_style = RATED_COLOR.stroke_width(2);
@@ -566,6 +608,7 @@ mod tests {
             units: &units,
             rated: &rated,
             segment_boundaries: &[0.0, 10.0, 20.0, 40.0],
+            stroke_starts: &[],
         };
         let svg = dir.path().join("torques.svg");
         let png = dir.path().join("torques.png");
@@ -580,6 +623,49 @@ mod tests {
         assert!(svg_text.contains("DejaVu Sans"));
         // Only the two files, no temporary leftovers.
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 2);
+    }
+
+    /// Segment boundaries are drawn when at most [`MAX_TIME_LINES`]; past that the strokes'
+    /// starts are marked instead: as lines when few enough, else as ticks along the top.
+    #[test]
+    fn many_segments_are_marked_by_their_strokes() {
+        let (time, total, _) = torque_fixture(1001);
+        let series = [Series {
+            label: "total",
+            per_joint: &total,
+        }];
+        let labels: Vec<String> = (1..=6).map(|j| format!("joint {j}")).collect();
+        let marks = |boundaries: &[f64], strokes: &[f64]| {
+            let plot = TorquePlot {
+                title: "marks",
+                time: &time,
+                series: &series,
+                joint_labels: &labels,
+                units: &["N m"; 6],
+                rated: &[None; 6],
+                segment_boundaries: boundaries,
+                stroke_starts: strokes,
+            };
+            let figure = prepare_torques(&plot).unwrap();
+            (figure.marks, figure.note.unwrap_or_default())
+        };
+        let t1 = time[time.len() - 1];
+        let spread =
+            |count: usize| -> Vec<f64> { (0..count).map(|k| t1 * k as f64 / count as f64).collect() };
+        let few = spread(MAX_TIME_LINES);
+        let (many, strokes, lots) = (spread(MAX_TIME_LINES + 1), spread(10), spread(200));
+        let (m, note) = marks(&few, &strokes);
+        assert_eq!(m, TimeMarks::Lines(few.clone()));
+        assert!(note.contains("grey verticals: segment boundaries"), "{note}");
+        let (m, note) = marks(&many, &strokes);
+        assert_eq!(m, TimeMarks::Lines(strokes.clone()));
+        assert!(note.contains("grey verticals: stroke starts"), "{note}");
+        let (m, note) = marks(&many, &lots);
+        assert_eq!(m, TimeMarks::Ticks(lots.clone()));
+        assert!(note.contains("grey ticks at the top: stroke starts"), "{note}");
+        let (m, note) = marks(&many, &[]);
+        assert_eq!(m, TimeMarks::None);
+        assert!(!note.contains("grey"), "{note}");
     }
 
     #[test]
@@ -599,6 +685,7 @@ mod tests {
             units: &["N m"],
             rated: &[None],
             segment_boundaries: &[],
+            stroke_starts: &[],
         };
         let err = format!(
             "{:#}",
