@@ -101,6 +101,7 @@ fn show(model: &Model) -> Result<ExitCode> {
         }
     }
     if model.description().is_none() {
+        show_chain(model);
         show_joints(model);
     }
     show_tcp(model);
@@ -134,6 +135,26 @@ fn show(model: &Model) -> Result<ExitCode> {
         }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The robot file's links and joints from the root to the tip, fixed joints included, each
+/// movable joint with the model joint it became.
+fn show_chain(model: &Model) {
+    let Some((root, steps)) = model.chain() else {
+        return;
+    };
+    println!();
+    println!("Chain from the root link to the tip (fixed joints are folded into the links)");
+    println!("  {root}");
+    for (k, step) in steps.iter().enumerate() {
+        let joint = step.model_joint.map_or(String::new(), |j| format!(", joint {j}"));
+        let tip = if k + 1 == steps.len() {
+            "   <- the tip (TCP)"
+        } else {
+            ""
+        };
+        println!("  -> {} ({}{joint}) -> {}{tip}", step.joint, step.kind, step.link);
+    }
 }
 
 /// Where the TCP is in the frame the robot ends in, turned how, and where the pen points.

@@ -195,3 +195,66 @@ fn robot_compare_input_errors_name_what_is_wrong() {
     let output = run(scriber().args(["robot", "compare", "ur3", "ur5", "--samples", "1"]));
     assert_input_error(&output, &["--samples", "at least 2"]);
 }
+
+/// `robot show` of a URDF prints the chain from the root link to the tip as the file names
+/// it: every joint on the way (fixed ones too; the chain is walked here from the file's
+/// `<joint>` tags, child to parent, from `tool0` up), its type, the model joint a movable one
+/// became, and the link it leads to, the tip marked.
+#[test]
+fn robot_show_prints_the_urdf_chain_from_the_root_to_the_tip() {
+    let urdf_path = examples_dir().join("urdf/ur5_robot.urdf");
+    let urdf = std::fs::read_to_string(&urdf_path).unwrap();
+    let attribute = |tag: &str, name: &str| -> String {
+        let start = tag.find(&format!("{name}=\"")).unwrap() + name.len() + 2;
+        tag[start..].split('"').next().unwrap().to_string()
+    };
+    // child link -> (joint, type, parent link)
+    let mut up = std::collections::HashMap::new();
+    for block in urdf.split("<joint ").skip(1) {
+        let head = block.split('>').next().unwrap();
+        // A transmission's `<joint name=...>` has no type: not a joint of the tree.
+        if !head.contains("type=\"") {
+            continue;
+        }
+        let parent = attribute(&block[block.find("<parent").unwrap()..], "link");
+        let child = attribute(&block[block.find("<child").unwrap()..], "link");
+        up.insert(child, (attribute(head, "name"), attribute(head, "type"), parent));
+    }
+    let mut walked = Vec::new();
+    let mut link = "tool0".to_string();
+    while let Some((joint, kind, parent)) = up.get(&link) {
+        walked.push((joint.clone(), kind.clone(), link.clone()));
+        link = parent.clone();
+    }
+    let root = link;
+    walked.reverse();
+    let mut movable = 0;
+    let mut expected: Vec<String> = walked
+        .iter()
+        .map(|(joint, kind, child)| {
+            let number = if kind == "fixed" {
+                String::new()
+            } else {
+                movable += 1;
+                format!(", joint {movable}")
+            };
+            format!("  -> {joint} ({kind}{number}) -> {child}")
+        })
+        .collect();
+    assert_eq!(movable, 6);
+    let last = expected.len() - 1;
+    expected[last].push_str("   <- the tip (TCP)");
+    let output = run(scriber()
+        .args(["robot", "show"])
+        .arg(path_arg(&urdf_path))
+        .args(["--tip", "tool0"]));
+    assert_success(&output);
+    let stdout = stdout_of(&output);
+    let mut lines = stdout
+        .lines()
+        .skip_while(|l| !l.starts_with("Chain from the root link to the tip"))
+        .skip(1);
+    assert_eq!(lines.next(), Some(format!("  {root}").as_str()), "{stdout}");
+    let chain: Vec<&str> = lines.take_while(|l| l.starts_with("  -> ")).collect();
+    assert_eq!(chain, expected, "{stdout}");
+}

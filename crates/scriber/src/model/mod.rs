@@ -179,6 +179,24 @@ pub struct Model {
     link_radii: Vec<Option<f64>>,
     /// A home posture given with the model (robot file `home`), if any.
     home: Option<Vec<f64>>,
+    /// The links and joints from the root link to the tip, as the robot file names them
+    /// (URDF models; empty for DH).
+    chain: Vec<ChainStep>,
+    chain_root: Option<String>,
+}
+
+/// One joint of a loaded robot's chain from its root link to the tip, with the link it
+/// leads to: fixed joints included (they are folded into the links).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainStep {
+    /// The joint's name in the robot file.
+    pub joint: String,
+    /// Its kind as the file gives it (`revolute`, `continuous`, `prismatic`, `fixed`).
+    pub kind: String,
+    /// The 1-based joint of the model it became, for a movable joint.
+    pub model_joint: Option<usize>,
+    /// The link it leads to.
+    pub link: String,
 }
 
 impl Model {
@@ -303,6 +321,8 @@ impl Model {
             split_inertias,
             link_radii: vec![None; n_joints],
             home: None,
+            chain: Vec::new(),
+            chain_root: None,
         })
     }
 
@@ -398,6 +418,19 @@ impl Model {
         self
     }
 
+    /// Attaches the robot file's chain, its root link first.
+    pub(crate) fn with_chain(mut self, root: String, chain: Vec<ChainStep>) -> Model {
+        self.chain_root = Some(root);
+        self.chain = chain;
+        self
+    }
+
+    /// The robot file's root link and its chain of joints and links to the tip (URDF
+    /// models; `None` for DH models).
+    pub fn chain(&self) -> Option<(&str, &[ChainStep])> {
+        self.chain_root.as_deref().map(|root| (root, &self.chain[..]))
+    }
+
     /// What the loader simplified to build this model (for a URDF: movable joints off the
     /// chain locked at zero), one sentence each; empty for DH models.
     pub fn notes(&self) -> &[String] {
@@ -440,6 +473,8 @@ impl Model {
             self.gravity,
         )?
         .with_notes(self.notes.clone());
+        model.chain = self.chain.clone();
+        model.chain_root = self.chain_root.clone();
         // A DH description without a tool still describes the model with this one.
         if let Some(description) = &self.description {
             if description.tool.is_none() {

@@ -34,7 +34,7 @@
 //! unsupported joint type on the chain, and non-finite or non-physical numbers (a negative
 //! mass, an impossible inertia, `lower > upper`, a zero axis, ...).
 
-use super::{Joint, JointKind, Model};
+use super::{ChainStep, Joint, JointKind, Model};
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Vec3};
 use crate::spatial::{Inertial, Transform};
@@ -524,7 +524,26 @@ impl Compiler<'_> {
             ),
             other => other,
         })?;
-        Ok(model.with_notes(notes))
+        let mut movable = 0;
+        let steps = chain
+            .iter()
+            .map(|&j| {
+                let joint = &robot.joints[j];
+                let model_joint = is_movable(&joint.joint_type).then(|| {
+                    movable += 1;
+                    movable
+                });
+                ChainStep {
+                    joint: joint.name.clone(),
+                    kind: format!("{:?}", joint.joint_type).to_ascii_lowercase(),
+                    model_joint,
+                    link: joint.child.link.clone(),
+                }
+            })
+            .collect();
+        Ok(model
+            .with_notes(notes)
+            .with_chain(robot.links[root].name.clone(), steps))
     }
 }
 
