@@ -18,6 +18,8 @@
 //! | strokes of a drawing | [`MAX_STROKES`] = 100 000 | stroke ordering is about linear beyond 2000 strokes, so this stays seconds |
 //! | segments of a drawing (drawn and pen-up) | [`MAX_SEGMENTS`] = 10^6 | each segment takes at least one sample |
 //! | polygon sides | [`MAX_POLYGON_SIDES`] = 100 000 | a circle is better drawn as a `circle` |
+//! | passes (lines) or loops (spiral) of one fill | [`MAX_FILL_PASSES`] = 100 000 | 1 mm passes across 100 m |
+//! | edge tests of one fill (each edge against the lines its pen-widened span crosses; a spiral: loops x edges^2) | [`MAX_FILL_WORK`] = 10^7 | a fraction of a second; a 1000-edge outline at 1000 passes |
 //! | shape angles (`start_deg`, `sweep_deg`) | `abs` up to [`MAX_ANGLE_DEG`] = 3600 deg | ten turns: an arc of more retraces itself for nothing |
 //! | polyline points | [`MAX_SEGMENTS`] | as segments |
 //! | text length | [`MAX_TEXT_CHARS`] = 10 000 characters | a page of text |
@@ -65,6 +67,11 @@ pub const MAX_SEGMENTS: usize = 1_000_000;
 pub const MAX_ANGLE_DEG: f64 = 3600.0;
 /// Most sides of a regular polygon.
 pub const MAX_POLYGON_SIDES: usize = 100_000;
+/// Most passes (lines) or loops (spiral) of one fill.
+pub const MAX_FILL_PASSES: usize = 100_000;
+/// Most edge tests of one fill: each edge of the outline against each line its span,
+/// widened by half the pen width, crosses (a spiral: loops times edges squared).
+pub const MAX_FILL_WORK: usize = 10_000_000;
 /// Longest text of a `text` shape, characters.
 pub const MAX_TEXT_CHARS: usize = 10_000;
 /// Smallest drawing (largest side of its bounding box), m.

@@ -33,7 +33,7 @@ pub mod simulate;
 pub mod timing;
 pub mod wall;
 
-pub use drawing::{order, svg, text};
+pub use drawing::{fill, order, svg, text};
 pub use outcome::{summary, verdict, warning};
 pub use simulate::spike;
 pub use wall::{clearance, reach, Wall};

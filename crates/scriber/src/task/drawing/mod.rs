@@ -13,11 +13,14 @@
 //! - [`shape`]: [`Shape`], the scenario's `[[drawing.shapes]]`, and its strokes.
 //! - [`path`]: [`Path`], the placed strokes joined by [`PenUpMoves`].
 //! - [`order`]: stroke order (nearest neighbour, 2-opt, Or-opt).
+//! - [`fill`]: hatching and spiral passes that fill a closed outline, kept half a pen
+//!   width inside it (the `fill` shape, and an `svg` shape's `fill`).
 //! - [`svg`] and [`text`]: strokes from an SVG file and from text in a single-stroke font.
 //!   `svg_work.rs` bounds the work an SVG would make (nesting, arcs) before it is parsed.
 //!
 //! Points are [`crate::math::Point2`] (wall coordinates, m), re-exported here.
 
+pub mod fill;
 pub mod order;
 pub mod path;
 pub mod segment;
@@ -173,7 +176,8 @@ mod tests {
                 width: Some(0.1),
                 height: None,
                 center: [0.0, 0.0],
-                tolerance: 1e-4
+                tolerance: 1e-4,
+                fill: None
             }
         );
         assert_eq!(
@@ -191,6 +195,7 @@ mod tests {
             height: Some(0.1),
             center: [0.0, 0.0],
             tolerance: 1e-4,
+            fill: None,
         };
         let err = both.strokes("drawing[3]").unwrap_err().to_string();
         assert!(err.contains("drawing[3]") && err.contains("not both"), "{err}");

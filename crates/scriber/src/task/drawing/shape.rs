@@ -1,12 +1,13 @@
 //! Shapes of a drawing (line, polyline, arc, circle, rectangle, polygon, the report's arch,
-//! svg, text), in drawing coordinates, and their strokes of [`Segment`]s.
+//! svg, text, fill), in drawing coordinates, and their strokes of [`Segment`]s.
 
+use super::fill::{fill_circle, fill_polygon, FillError, FillOptions, Pattern, DEFAULT_PEN_WIDTH};
 use super::segment::{Segment, CONNECT_TOLERANCE};
-use super::svg::{svg_strokes, SvgOptions};
+use super::svg::{svg_drawing, SvgOptions};
 use super::text::{text_strokes, TextOptions};
 use crate::error::{Error, Result};
 use crate::limits::{
-    self, show, MAX_COORDINATE_M, MAX_DRAWING_SIZE_M, MAX_POLYGON_SIDES, MAX_SEGMENTS, MAX_TEXT_CHARS,
+    self, show, MAX_COORDINATE_M, MAX_DRAWING_SIZE_M, MAX_POLYGON_SIDES, MAX_SEGMENTS, MAX_SHAPES, MAX_TEXT_CHARS,
     MIN_DRAWING_SIZE_M,
 };
 use crate::math::Point2;
@@ -38,6 +39,81 @@ mod key {
     }
     pub fn points<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<Point2>, D::Error> {
         named("points", exact_list(d))
+    }
+    pub fn outline<'de, D: Deserializer<'de>>(d: D) -> Result<Box<super::Shape>, D::Error> {
+        named("outline", <super::Shape as serde::Deserialize>::deserialize(d).map(Box::new))
+    }
+    pub fn holes<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<super::Shape>, D::Error> {
+        named("holes", <Vec<super::Shape> as serde::Deserialize>::deserialize(d))
+    }
+    /// `fill = true`, `false` or a table of fill keys.
+    pub fn fill<'de, D: Deserializer<'de>>(d: D) -> Result<Option<super::FillKeys>, D::Error> {
+        struct Fill;
+        impl<'de> serde::de::Visitor<'de> for Fill {
+            type Value = Option<super::FillKeys>;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("true, false or a table of fill keys (spacing, angle_deg, pen_width, pattern)")
+            }
+            fn visit_bool<E: Error>(self, v: bool) -> Result<Self::Value, E> {
+                Ok(v.then(super::FillKeys::default))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<Self::Value, A::Error> {
+                let keys = serde::de::value::MapAccessDeserializer::new(map);
+                <super::FillKeys as serde::Deserialize>::deserialize(keys).map(Some)
+            }
+        }
+        named("fill", d.deserialize_any(Fill))
+    }
+}
+
+fn pen_width() -> f64 {
+    DEFAULT_PEN_WIDTH
+}
+
+/// The keys of an `svg` shape's `fill` table (as the `fill` shape's own).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FillKeys {
+    /// Distance between passes, m (default: the pen width).
+    pub spacing: Option<f64>,
+    /// Direction of the passes, degrees from `right` towards `up` (default 0).
+    #[serde(default)]
+    pub angle_deg: f64,
+    /// Width of the tool's track, m (default 0.5 mm): passes keep half of it from the edge.
+    #[serde(default = "pen_width")]
+    pub pen_width: f64,
+    /// `"lines"` (default) or `"spiral"`.
+    #[serde(default)]
+    pub pattern: Pattern,
+}
+
+impl Default for FillKeys {
+    fn default() -> Self {
+        FillKeys {
+            spacing: None,
+            angle_deg: 0.0,
+            pen_width: DEFAULT_PEN_WIDTH,
+            pattern: Pattern::Lines,
+        }
+    }
+}
+
+impl FillKeys {
+    fn options(&self) -> FillOptions {
+        FillOptions {
+            spacing: self.spacing.unwrap_or(self.pen_width),
+            angle_deg: self.angle_deg,
+            pen_width: self.pen_width,
+            pattern: self.pattern,
+        }
+    }
+}
+
+/// A fill's error placed at its key under `field`.
+fn fill_error(field: &str, e: FillError) -> Error {
+    Error::InvalidScenario {
+        field: format!("{field}.{}", e.key),
+        problem: e.problem,
     }
 }
 
@@ -142,7 +218,8 @@ pub enum Shape {
         height: Option<f64>,
     },
     /// The drawn geometry of an SVG file, scaled uniformly to `width` or `height`, the
-    /// centre of its bounding box at `center`; every subpath is a stroke, fills are ignored.
+    /// centre of its bounding box at `center`; every subpath is a stroke, and with `fill`
+    /// the filled paths are also hatched inside (see [`super::fill`]).
     Svg {
         /// The SVG file (a scenario resolves it relative to the scenario's folder).
         file: PathBuf,
@@ -156,6 +233,32 @@ pub enum Shape {
         /// Chord tolerance for flattening curves, m (default 0.1 mm).
         #[serde(default = "chord_tolerance")]
         tolerance: f64,
+        /// Hatch the filled paths: `true` (the defaults of [`FillKeys`]) or a table of its
+        /// keys (default: no fill).
+        #[serde(default, deserialize_with = "key::fill")]
+        fill: Option<FillKeys>,
+    },
+    /// The inside of a closed `outline` (a rectangle, polygon, circle, arch or closed
+    /// polyline), less its `holes` (even-odd), filled with passes or a spiral kept half a
+    /// pen width inside the edges (see [`super::fill`]).
+    Fill {
+        /// The closed shape to fill.
+        #[serde(deserialize_with = "key::outline")]
+        outline: Box<Shape>,
+        /// Closed shapes inside it left unfilled (default none).
+        #[serde(default, deserialize_with = "key::holes")]
+        holes: Vec<Shape>,
+        /// Distance between passes or loops, m (default: the pen width, a solid fill).
+        spacing: Option<f64>,
+        /// Direction of the passes, degrees from `right` towards `up` (default 0).
+        #[serde(default)]
+        angle_deg: f64,
+        /// Width of the tool's track, m (default 0.5 mm).
+        #[serde(default = "pen_width")]
+        pen_width: f64,
+        /// `"lines"` (default) or `"spiral"`.
+        #[serde(default)]
+        pattern: Pattern,
     },
     /// Text in a single-stroke font; lines separated by `\n`.
     Text {
@@ -239,12 +342,91 @@ fn angle_deg(field: String, value: f64) -> Result<()> {
         .map_err(|problem| Error::InvalidScenario { field, problem })
 }
 
+/// The closed shape `shape` (an outline or a hole of a fill) as a ring of points, `field`
+/// naming it in errors. Arcs become chords that change direction by at most
+/// `2 acos(1 - 1e-4)` (a sagitta of 1e-4 of the radius): with their vertices on the arc
+/// (`outside` false: the ring lies within the curve, as an outline's must, so the pen keeps
+/// inside the true curve), or circumscribed (`outside`: its edges touch the arc and enclose
+/// it, as a hole's must).
+fn outline_ring(shape: &Shape, field: &str, outside: bool) -> Result<Vec<Point2>> {
+    match shape {
+        Shape::Rectangle { .. } | Shape::Polygon { .. } | Shape::Circle { .. } | Shape::Arch { .. } => {}
+        Shape::Polyline { points, closed } => {
+            if !closed && points.first() != points.last() {
+                return Err(Error::InvalidScenario {
+                    field: format!("{field}.closed"),
+                    problem: "a polyline that bounds a fill must be closed: set closed = true".into(),
+                });
+            }
+        }
+        other => {
+            return Err(Error::InvalidScenario {
+                field: field.to_string(),
+                problem: format!(
+                    "a fill's outline or hole is a closed shape (rectangle, polygon, circle, arch or a closed \
+                     polyline), not a `{}`{}",
+                    other.kind(),
+                    if matches!(other, Shape::Svg { .. }) {
+                        " (an svg shape hatches its filled paths itself: give it `fill`)"
+                    } else {
+                        ""
+                    }
+                ),
+            })
+        }
+    }
+    let mut ring = Vec::new();
+    let step = 2.0 * (1.0 - 1e-4f64).acos();
+    for segment in shape.segments(field)? {
+        match segment {
+            Segment::Line { start, .. } => ring.push(start),
+            Segment::Arc {
+                center,
+                radius,
+                start_angle,
+                sweep,
+            } => {
+                let n = (sweep.abs() / step).ceil().max(1.0) as usize;
+                let delta = sweep / n as f64;
+                let at = |angle: f64, rho: f64| [center[0] + rho * angle.cos(), center[1] + rho * angle.sin()];
+                ring.push(at(start_angle, radius));
+                if outside {
+                    let rho = radius / (delta / 2.0).cos();
+                    ring.extend((0..n).map(|k| at(start_angle + (k as f64 + 0.5) * delta, rho)));
+                } else {
+                    ring.extend((1..n).map(|k| at(start_angle + k as f64 * delta, radius)));
+                }
+            }
+            Segment::PenUp { .. } => {}
+        }
+    }
+    Ok(ring)
+}
+
 impl Shape {
+    /// The name of the shape's kind, as `shape = "..."` writes it.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Shape::Line { .. } => "line",
+            Shape::Polyline { .. } => "polyline",
+            Shape::Arc { .. } => "arc",
+            Shape::Circle { .. } => "circle",
+            Shape::Rectangle { .. } => "rectangle",
+            Shape::Polygon { .. } => "polygon",
+            Shape::Arch { .. } => "arch",
+            Shape::Svg { .. } => "svg",
+            Shape::Fill { .. } => "fill",
+            Shape::Text { .. } => "text",
+        }
+    }
+
     /// The shape's strokes, in drawing coordinates: one for every kind but `svg` and
-    /// `text`, which give one a subpath or pen stroke. `field` names the shape in errors.
+    /// `text`, which give one a subpath or pen stroke, and `fill` (and an `svg` with `fill`),
+    /// which gives as many as its passes need. `field` names the shape in errors.
     ///
     /// # Errors
-    /// As [`Shape::segments`]; for `svg` and `text`, what their readers report.
+    /// As [`Shape::segments`]; for `svg` and `text`, what their readers report; for a fill,
+    /// its keys (see [`super::fill`]).
     pub fn strokes(&self, field: &str) -> Result<Vec<Vec<Segment>>> {
         match self {
             Shape::Svg {
@@ -253,6 +435,7 @@ impl Shape {
                 height,
                 center,
                 tolerance,
+                fill,
             } => {
                 match (width, height) {
                     (Some(_), Some(_)) => {
@@ -277,14 +460,90 @@ impl Shape {
                     center: *center,
                     tolerance: *tolerance,
                 };
-                let polylines = svg_strokes(file, &options).map_err(|e| {
+                let drawing = svg_drawing(file, &options).map_err(|e| {
                     Error::in_named_file(
                         format!("{field}.file"),
                         format!("{:?}", file.display().to_string()),
                         e,
                     )
                 })?;
-                Ok(polyline_strokes(&polylines))
+                let mut strokes = polyline_strokes(&drawing.strokes);
+                if let Some(keys) = fill {
+                    let field = format!("{field}.fill");
+                    let options = keys.options();
+                    super::fill::check_options(&options).map_err(|e| fill_error(&field, e))?;
+                    let mut count: usize = strokes.iter().map(Vec::len).sum();
+                    for region in &drawing.fills {
+                        let made = match fill_polygon(&region.rings, &options) {
+                            Ok(made) => made,
+                            // A filled path thinner than the pen keeps only its outline.
+                            Err(e) if e.key == "pen_width" => continue,
+                            Err(e) => {
+                                return Err(fill_error(
+                                    &field,
+                                    FillError {
+                                        problem: format!("{}: {}", region.name, e.problem),
+                                        ..e
+                                    },
+                                ))
+                            }
+                        };
+                        count += made.iter().map(Vec::len).sum::<usize>();
+                        if count > MAX_SEGMENTS {
+                            return Err(Error::InvalidScenario {
+                                field: format!("{field}.spacing"),
+                                problem: format!(
+                                    "the fills would make more than the limit of {MAX_SEGMENTS} segments: raise \
+                                     `spacing`"
+                                ),
+                            });
+                        }
+                        strokes.extend(made);
+                    }
+                }
+                Ok(strokes)
+            }
+            Shape::Fill {
+                outline,
+                holes,
+                spacing,
+                angle_deg,
+                pen_width,
+                pattern,
+            } => {
+                let options = FillKeys {
+                    spacing: *spacing,
+                    angle_deg: *angle_deg,
+                    pen_width: *pen_width,
+                    pattern: *pattern,
+                }
+                .options();
+                let outline_field = format!("{field}.outline");
+                let strokes = match &**outline {
+                    Shape::Circle {
+                        center,
+                        radius,
+                        start_deg,
+                        clockwise,
+                    } if holes.is_empty() => {
+                        outline.segments(&outline_field)?;
+                        fill_circle(*center, *radius, start_deg.to_radians(), *clockwise, &options)
+                    }
+                    _ => {
+                        let mut rings = vec![outline_ring(outline, &outline_field, false)?];
+                        if holes.len() > MAX_SHAPES {
+                            return Err(Error::InvalidScenario {
+                                field: format!("{field}.holes"),
+                                problem: format!("has {} holes, more than the limit of {MAX_SHAPES}", holes.len()),
+                            });
+                        }
+                        for (j, hole) in holes.iter().enumerate() {
+                            rings.push(outline_ring(hole, &format!("{field}.holes[{j}]"), true)?);
+                        }
+                        fill_polygon(&rings, &options)
+                    }
+                };
+                strokes.map_err(|e| fill_error(field, e))
             }
             Shape::Text {
                 text,
@@ -446,7 +705,7 @@ impl Shape {
                     },
                 ]
             }
-            Shape::Svg { .. } | Shape::Text { .. } => self.strokes(field)?.concat(),
+            Shape::Svg { .. } | Shape::Text { .. } | Shape::Fill { .. } => self.strokes(field)?.concat(),
         };
         for (k, segment) in segments.iter().enumerate() {
             let numbers: Vec<f64> = match *segment {

@@ -11,7 +11,8 @@
 //! - **Every subpath is a stroke**, in the file's order; a closed subpath (`Z`, and every
 //!   `rect`, `circle`, `ellipse`, `polygon`) ends exactly at its start point. Paint has no
 //!   effect on the geometry: a filled shape is drawn as its outline, stroke widths and colours
-//!   are ignored. What the SVG does not show is not drawn: elements with `visibility="hidden"`,
+//!   are ignored. [`svg_drawing`] also gives every filled path's region ([`FilledPath`]),
+//!   which an `svg` shape with `fill` hatches ([`super::fill`]). What the SVG does not show is not drawn: elements with `visibility="hidden"`,
 //!   `display="none"`, or neither fill nor stroke, and whatever sits in `<defs>` without being
 //!   used. Markers (arrowheads) are drawn like any path. Raster images, clip paths and masks
 //!   are ignored: nothing is clipped, not even geometry outside the `viewBox`.
@@ -100,9 +101,33 @@ impl Default for SvgOptions {
     }
 }
 
+/// What an SVG draws: its strokes, and the regions of its filled paths.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SvgDrawing {
+    /// Every subpath as a stroke (see the module docs).
+    pub strokes: Vec<Polyline>,
+    /// Every visible path with a fill, in document order.
+    pub fills: Vec<FilledPath>,
+}
+
+/// A filled path's region: its subpaths as rings (an open subpath is closed by a straight
+/// line, as SVG fills it), filled by the even-odd rule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FilledPath {
+    /// The path for messages: `path "id"` or `filled path 3` (1-based, document order).
+    pub name: String,
+    /// The rings, wall coordinates, m.
+    pub rings: Vec<Polyline>,
+}
+
 /// The strokes of the SVG file at `path`, sized and placed by `options` (see the module
 /// docs for the conventions). Errors name the file and what is wrong with it.
 pub fn svg_strokes(path: &Path, options: &SvgOptions) -> Result<Vec<Polyline>> {
+    svg_drawing(path, options).map(|d| d.strokes)
+}
+
+/// The strokes and filled regions of the SVG file at `path`, as [`svg_strokes`].
+pub fn svg_drawing(path: &Path, options: &SvgOptions) -> Result<SvgDrawing> {
     let source_name = path.display().to_string();
     let bytes = crate::io::read_file_bytes(path, "SVG file", crate::io::MAX_SVG_BYTES)?;
     let text = std::str::from_utf8(&bytes).map_err(|_| {
@@ -113,13 +138,18 @@ pub fn svg_strokes(path: &Path, options: &SvgOptions) -> Result<Vec<Polyline>> {
         };
         parse_error(&source_name, format!("not an SVG file: not UTF-8 text{hint}"))
     })?;
-    svg_strokes_from_str(text, &source_name, options)
+    svg_drawing_from_str(text, &source_name, options)
 }
 
 /// The strokes of SVG document `svg`, as [`svg_strokes`] does for a file; `source_name` (a
 /// path or a label) names the document in errors. Relative references inside the document
 /// (none are drawn) are not resolved.
 pub fn svg_strokes_from_str(svg: &str, source_name: &str, options: &SvgOptions) -> Result<Vec<Polyline>> {
+    svg_drawing_from_str(svg, source_name, options).map(|d| d.strokes)
+}
+
+/// The strokes and filled regions of SVG document `svg`, as [`svg_strokes_from_str`].
+pub fn svg_drawing_from_str(svg: &str, source_name: &str, options: &SvgOptions) -> Result<SvgDrawing> {
     let fail = |message: String| parse_error(source_name, message);
     let target = check_options(options).map_err(fail)?;
 
@@ -154,7 +184,8 @@ pub fn svg_strokes_from_str(svg: &str, source_name: &str, options: &SvgOptions) 
         .map_err(|e| fail(format!("not a usable SVG: {e}")))?;
 
     let mut subpaths = Vec::new();
-    collect_subpaths(tree.root(), kurbo::Affine::IDENTITY, &mut subpaths);
+    let mut fill_names = Vec::new();
+    collect_subpaths(tree.root(), kurbo::Affine::IDENTITY, &mut subpaths, &mut fill_names);
     let Some(bounds) = bounding_box(&subpaths) else {
         return Err(fail(
             "no drawable geometry: no visible path, line or shape (SVG text and images are not drawn)".into(),
@@ -199,6 +230,13 @@ pub fn svg_strokes_from_str(svg: &str, source_name: &str, options: &SvgOptions) 
     }
 
     let mut strokes = Vec::with_capacity(subpaths.len());
+    let mut fills: Vec<FilledPath> = fill_names
+        .into_iter()
+        .map(|name| FilledPath {
+            name,
+            rings: Vec::new(),
+        })
+        .collect();
     for subpath in &subpaths {
         let mut stroke: Polyline = vec![to_wall(subpath.start)];
         for piece in &subpath.pieces {
@@ -215,11 +253,17 @@ pub fn svg_strokes_from_str(svg: &str, source_name: &str, options: &SvgOptions) 
                 }
             }
         }
+        if let Some(k) = subpath.fill {
+            if stroke.len() > 2 {
+                fills[k].rings.push(stroke.clone());
+            }
+        }
         if stroke.len() > 1 {
             strokes.push(stroke);
         }
     }
-    Ok(strokes)
+    fills.retain(|f| !f.rings.is_empty());
+    Ok(SvgDrawing { strokes, fills })
 }
 
 /// Which size was asked for.
@@ -292,6 +336,8 @@ struct Subpath {
     /// A closed subpath's last piece ends exactly at `start` (a closing line is added when
     /// it does not), so its stroke ends on its first point.
     pieces: Vec<StepPiece>,
+    /// The filled path it belongs to (an index of the fill names), if its path has a fill.
+    fill: Option<usize>,
 }
 
 /// A piece with the point it starts from, so its curve is complete.
@@ -342,14 +388,30 @@ impl StepPiece {
 /// The transform is composed from each group's own transform rather than read from usvg's
 /// `abs_transform`, which usvg 0.45 gets wrong for a `<use>` with a `transform` (it applies
 /// that transform twice; usvg's renderer does not use `abs_transform`).
-fn collect_subpaths(group: &usvg::Group, transform: kurbo::Affine, subpaths: &mut Vec<Subpath>) {
+///
+/// A path with a fill adds its name to `fills` (`path "id"`, or `filled path N` without an
+/// id) and its subpaths carry the index.
+fn collect_subpaths(
+    group: &usvg::Group,
+    transform: kurbo::Affine,
+    subpaths: &mut Vec<Subpath>,
+    fills: &mut Vec<String>,
+) {
     let own = group.transform();
     let transform =
         transform * kurbo::Affine::new([own.sx, own.ky, own.kx, own.sy, own.tx, own.ty].map(f64::from));
     for node in group.children() {
         match node {
-            usvg::Node::Group(child) => collect_subpaths(child, transform, subpaths),
+            usvg::Node::Group(child) => collect_subpaths(child, transform, subpaths, fills),
             usvg::Node::Path(path) if path.is_visible() => {
+                let fill = path.fill().map(|_| {
+                    fills.push(if path.id().is_empty() {
+                        format!("filled path {}", fills.len() + 1)
+                    } else {
+                        format!("path {:?}", crate::limits::echo(path.id()))
+                    });
+                    fills.len() - 1
+                });
                 let map =
                     |p: usvg::tiny_skia_path::Point| transform * kurbo::Point::new(p.x.into(), p.y.into());
                 let mut current: Option<Subpath> = None;
@@ -362,6 +424,7 @@ fn collect_subpaths(group: &usvg::Group, transform: kurbo::Affine, subpaths: &mu
                             current = Some(Subpath {
                                 start: at,
                                 pieces: Vec::new(),
+                                fill,
                             });
                             continue;
                         }
@@ -385,6 +448,7 @@ fn collect_subpaths(group: &usvg::Group, transform: kurbo::Affine, subpaths: &mu
                     let subpath = current.get_or_insert_with(|| Subpath {
                         start: at,
                         pieces: Vec::new(),
+                        fill,
                     });
                     subpath.pieces.push(StepPiece { from: at, piece });
                     at = piece.end();

@@ -23,12 +23,14 @@ pub(super) fn drawing_strokes(drawing: &DrawingFile, base: &FsPath) -> Result<Ve
                     height,
                     center,
                     tolerance,
+                    fill,
                 } => Shape::Svg {
                     file: base.join(file),
                     width,
                     height,
                     center,
                     tolerance,
+                    fill,
                 },
                 other => other,
             })

@@ -37,7 +37,7 @@
 //! order = "shortest"                 # or "file": keep the file's stroke order
 //! [[drawing.shapes]]
 //! shape = "arch"                     # line, polyline, arc, circle, rectangle, polygon, arch,
-//! center = [0.0, -0.05]              # svg, text (see drawing::Shape for every key)
+//! center = [0.0, -0.05]              # svg, text, fill (see drawing::Shape for every key)
 //! radius = 0.05
 //! height = 0.05
 //!
