@@ -31,21 +31,30 @@
 //!
 //! **Joined into strokes** (boustrophedon): from the lowest pass (across the passes) the
 //! stroke goes along the pass, then links to a pass of the next line: to the end on its own
-//! side (the link then follows the inset outline, as its chord), or when no such link stays
-//! inside the inset region, to the far end of a pass of the next line (a diagonal link
-//! across the band between the two lines, which holds no other pass). A link is drawn only
-//! when every point of it keeps `r` from every edge; where none does, the stroke ends and
-//! the next one starts at the lowest pass left. A convex region is one stroke; a U is two
-//! (one arm, across the bottom, is swept with the bottom); a square with a square hole,
-//! two.
+//! side, along the inset outline (the band's line along an edge, the arc of radius `r`
+//! about a reflex vertex, through the corner where two of them meet), or straight when the
+//! outline between them is not two such pieces; failing that, to the far end of a pass of
+//! the next line (a diagonal across the band between the two lines, which holds no other
+//! pass). A link is drawn only when every point of it keeps `r` from every edge; where none
+//! does, the stroke ends and the next starts at the lowest pass left. A convex region is one
+//! stroke; a U is two (the bottom is swept with one arm); a square with a square hole, two.
 //!
+//! **Coverage.** Every point of the inset region is within `spacing / 2` of a pass's line.
+//! Each side gets a link every other band, so a corner of the inset outline on a side
+//! without a link is farther from the drawn passes: up to `spacing / (sin a + sin b)`, with
+//! `a` and `b` the angles of the corner's edges to the passes (0.73 spacing for a right
+//! angle at 30 degrees to the passes, `spacing / 2` for a rectangle along them).
+
 //! ## Spiral
 //!
 //! Concentric loops: the inset region's outlines at depths `r, r + spacing, r + 2 spacing,
 //! ...` from the outline, and a last loop at depth `max(r, D - spacing / 2)` where `D` is the
 //! deepest point's depth (the inradius), so the centre is within `spacing / 2` of it; each
 //! loop is traced from the point nearest the previous loop's end and joined to the next by a
-//! straight link (inside, since the region is convex). One stroke. Spirals need a **convex
+//! straight link (inside, since the region is convex). One stroke. A circle's loops are
+//! arcs. Along the edges every point is within `spacing / 2` of a loop; at a corner of
+//! interior angle `t` the loops' corners are `spacing / sin(t/2)` apart on its bisector, so
+//! up to `spacing / (2 sin(t/2))` there (`spacing / sqrt(2)` for a rectangle). Spirals need a **convex
 //! outline without holes** (a rectangle, regular polygon, circle, arch, or a convex closed
 //! polyline or SVG path); another outline is refused with a message saying so (an inset of
 //! a non-convex outline splits into pieces that one spiral cannot join).
@@ -119,7 +128,10 @@ fn fail<T>(key: &'static str, problem: String) -> FillResult<T> {
 pub fn check_options(options: &FillOptions) -> FillResult<()> {
     for (key, value) in [("pen_width", options.pen_width), ("spacing", options.spacing)] {
         if !(value.is_finite() && value > 0.0) {
-            return fail(key, format!("must be a finite length > 0 in m, got {}", show(value)));
+            return fail(
+                key,
+                format!("must be a finite length > 0 in m, got {}", show(value)),
+            );
         }
     }
     let high = crate::limits::MAX_ANGLE_DEG;
@@ -155,7 +167,11 @@ fn no_room<T>(r: f64) -> FillResult<T> {
 /// pen does not fit in, or a spiral of an outline that is not one convex ring.
 pub fn fill_polygon(rings: &[Vec<Point2>], options: &FillOptions) -> FillResult<Vec<Vec<Segment>>> {
     check_options(options)?;
-    let rings: Vec<Vec<Point2>> = rings.iter().map(|r| open_ring(r)).filter(|r| r.len() >= 3).collect();
+    let rings: Vec<Vec<Point2>> = rings
+        .iter()
+        .map(|r| open_ring(r))
+        .filter(|r| r.len() >= 3)
+        .collect();
     if rings.is_empty() {
         return no_room(options.pen_width / 2.0);
     }
@@ -209,7 +225,12 @@ pub fn fill_circle(
         Pattern::Spiral => {
             let levels = depth_levels(r, radius, options.spacing)?;
             let sign = if clockwise { -1.0 } else { 1.0 };
-            let at = |rho: f64| [center[0] + rho * start_angle.cos(), center[1] + rho * start_angle.sin()];
+            let at = |rho: f64| {
+                [
+                    center[0] + rho * start_angle.cos(),
+                    center[1] + rho * start_angle.sin(),
+                ]
+            };
             let mut stroke = Vec::new();
             for (k, depth) in levels.iter().enumerate() {
                 let rho = radius - depth;
@@ -276,15 +297,36 @@ fn too_many<T>(count: f64, spacing: f64, what: &str) -> FillResult<T> {
 // ---------------------------------------------------------------------------------------
 // Lines.
 
+/// Which piece of the inset outline an end of a pass lies on: the band along an edge (the
+/// edge's line moved `r` inwards) or the circle of radius `r` about one of its ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Piece {
+    Band(u32),
+    /// Edge index and which end (0 the start, 1 the end).
+    Disk(u32, u8),
+}
+
+/// A pass on a line: `along` from `from` to `to`, and the pieces of the inset outline its
+/// ends lie on (when known).
+#[derive(Debug, Clone, Copy)]
+struct Pass {
+    from: f64,
+    to: f64,
+    start: Option<Piece>,
+    end: Option<Piece>,
+}
+
 /// A region as the hatching sees it, in the passes' frame: `(along, across)`, the passes
 /// along `along` at constant `across`.
 trait Region {
     /// The lowest and highest `across` of the inset region, if it has a point.
     fn extent(&self) -> Option<(f64, f64)>;
-    /// The inset region's intervals `[from, to]` of `along` on the line `across = y`, sorted.
-    fn intervals(&self, y: f64) -> Vec<(f64, f64)>;
-    /// Whether the straight link from `a` to `b` (on neighbouring lines) stays inside.
-    fn link_inside(&self, a: Point2, b: Point2) -> bool;
+    /// The inset region's passes on the line `across = y`, sorted.
+    fn intervals(&self, y: f64) -> Vec<Pass>;
+    /// The link from `a` (an end of a pass, on piece `pa`) to `b` (on the next line), in
+    /// wall coordinates: along the inset outline when both lie on it and it joins them
+    /// between the two lines, else the straight line; `None` when neither stays inside.
+    fn link(&self, a: Point2, pa: Option<Piece>, b: Point2, pb: Option<Piece>) -> Option<Vec<Segment>>;
     /// The wall point of a point of the passes' frame.
     fn to_wall(&self, p: Point2) -> Point2;
 }
@@ -309,7 +351,7 @@ fn hatch(region: &dyn Region, options: &FillOptions) -> FillResult<Vec<Vec<Segme
     let count = count as usize;
     let first = low + (extent - (count - 1) as f64 * spacing) / 2.0;
     let lines: Vec<f64> = (0..count).map(|k| first + k as f64 * spacing).collect();
-    let mut passes: Vec<Vec<(f64, f64)>> = Vec::with_capacity(count);
+    let mut passes: Vec<Vec<Pass>> = Vec::with_capacity(count);
     let mut total = 0usize;
     for &y in &lines {
         let intervals = region.intervals(y);
@@ -328,10 +370,7 @@ fn hatch(region: &dyn Region, options: &FillOptions) -> FillResult<Vec<Vec<Segme
     let mut used: Vec<Vec<bool>> = passes.iter().map(|p| vec![false; p.len()]).collect();
     let mut strokes = Vec::new();
     let wall = |x: f64, k: usize| region.to_wall([x, lines[k]]);
-    loop {
-        let Some(start) = (0..count).find(|&k| used[k].iter().any(|u| !u)) else {
-            break;
-        };
+    while let Some(start) = (0..count).find(|&k| used[k].iter().any(|u| !u)) {
         let mut k = start;
         let mut j = used[k].iter().position(|u| !u).expect("an unused pass");
         // `right`: the pass goes towards +along.
@@ -339,8 +378,12 @@ fn hatch(region: &dyn Region, options: &FillOptions) -> FillResult<Vec<Vec<Segme
         let mut stroke = Vec::new();
         loop {
             used[k][j] = true;
-            let (a, b) = passes[k][j];
-            let (from, to) = if right { (a, b) } else { (b, a) };
+            let pass = passes[k][j];
+            let (from, to, end_piece) = if right {
+                (pass.from, pass.to, pass.end)
+            } else {
+                (pass.to, pass.from, pass.start)
+            };
             stroke.push(Segment::Line {
                 start: wall(from, k),
                 end: wall(to, k),
@@ -349,50 +392,74 @@ fn hatch(region: &dyn Region, options: &FillOptions) -> FillResult<Vec<Vec<Segme
                 break;
             }
             let end = [to, lines[k]];
-            // Candidates on the next line: own side first (nearest), then far ends.
-            let mut best: Option<(usize, bool, f64, bool)> = None;
-            for (i, &(c, d)) in passes[k + 1].iter().enumerate() {
-                if used[k + 1][i] {
-                    continue;
-                }
-                let own = if right { d } else { c };
-                let far = if right { c } else { d };
-                for (x, same) in [(own, true), (far, false)] {
-                    let distance = (x - to).abs();
-                    let better = match best {
-                        None => true,
-                        Some((_, _, best_distance, best_same)) => {
-                            (same && !best_same) || (same == best_same && distance < best_distance)
-                        }
-                    };
-                    if better && region.link_inside(end, [x, lines[k + 1]]) {
-                        best = Some((i, same, distance, same));
-                    }
+            // Candidates on the next line: the end on this pass's side first (nearest
+            // first), then the far ends.
+            let mut choices: Vec<(bool, f64, usize)> = Vec::new();
+            for (i, next) in passes[k + 1].iter().enumerate() {
+                if !used[k + 1][i] {
+                    let own = if right { next.to } else { next.from };
+                    let far = if right { next.from } else { next.to };
+                    choices.push((true, (own - to).abs(), i));
+                    choices.push((false, (far - to).abs(), i));
                 }
             }
-            let Some((i, same, _, _)) = best else { break };
-            let (c, d) = passes[k + 1][i];
-            // Same side: the next pass runs back; the far end: it runs the same way.
-            let next_right = if same { !right } else { right };
-            let next_from = if next_right { c } else { d };
-            let link = Segment::Line {
-                start: wall(to, k),
-                end: wall(next_from, k + 1),
+            choices.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.total_cmp(&b.1)));
+            let mut chosen = None;
+            for (same, _, i) in choices {
+                let next = passes[k + 1][i];
+                // Same side: the next pass runs back; the far end: it runs the same way.
+                let next_right = if same { !right } else { right };
+                let (x, piece) = if next_right {
+                    (next.from, next.start)
+                } else {
+                    (next.to, next.end)
+                };
+                if let Some(link) = region.link(end, end_piece, [x, lines[k + 1]], piece) {
+                    chosen = Some((i, next_right, link));
+                    break;
+                }
+            }
+            let Some((i, next_right, link)) = chosen else {
+                break;
             };
-            if link.length() > 0.0 {
-                stroke.push(link);
-            }
+            stroke.extend(link);
             k += 1;
             j = i;
             right = next_right;
         }
-        strokes.push(stroke.into_iter().filter(|s| s.length() > 0.0).collect::<Vec<_>>());
+        strokes.push(
+            stroke
+                .into_iter()
+                .filter(|s| s.length() > 0.0)
+                .collect::<Vec<_>>(),
+        );
     }
     strokes.retain(|s| !s.is_empty());
     if strokes.is_empty() {
         return no_room(options.pen_width / 2.0);
     }
     Ok(strokes)
+}
+
+/// The short arc about `center` (passes' frame) from `a` to `b`, both at `radius` from it,
+/// in wall coordinates (the frame turned by `angle`, then moved by `origin`).
+fn arc_between(center: Point2, radius: f64, a: Point2, b: Point2, angle: f64, origin: Point2) -> Segment {
+    let start = (a[1] - center[1]).atan2(a[0] - center[0]);
+    let stop = (b[1] - center[1]).atan2(b[0] - center[0]);
+    let mut sweep = stop - start;
+    while sweep > std::f64::consts::PI {
+        sweep -= std::f64::consts::TAU;
+    }
+    while sweep < -std::f64::consts::PI {
+        sweep += std::f64::consts::TAU;
+    }
+    let c = rotate(center, angle);
+    Segment::Arc {
+        center: [origin[0] + c[0], origin[1] + c[1]],
+        radius,
+        start_angle: start + angle,
+        sweep,
+    }
 }
 
 /// A disk, in the passes' frame centred at the origin.
@@ -407,16 +474,37 @@ impl Region for CircleRegion {
     fn extent(&self) -> Option<(f64, f64)> {
         Some((-self.radius, self.radius))
     }
-    fn intervals(&self, y: f64) -> Vec<(f64, f64)> {
+    fn intervals(&self, y: f64) -> Vec<Pass> {
         let half = (self.radius * self.radius - y * y).max(0.0).sqrt();
         if half > 0.0 {
-            vec![(-half, half)]
+            vec![Pass {
+                from: -half,
+                to: half,
+                start: None,
+                end: None,
+            }]
         } else {
             Vec::new()
         }
     }
-    fn link_inside(&self, _: Point2, _: Point2) -> bool {
-        true // a disk is convex
+    fn link(&self, a: Point2, _: Option<Piece>, b: Point2, _: Option<Piece>) -> Option<Vec<Segment>> {
+        // Along the inset circle when both ends are on one side, else straight (a disk is
+        // convex).
+        if a[0] * b[0] > 0.0 {
+            Some(vec![arc_between(
+                [0.0, 0.0],
+                self.radius,
+                a,
+                b,
+                self.angle,
+                self.center,
+            )])
+        } else {
+            Some(vec![Segment::Line {
+                start: self.to_wall(a),
+                end: self.to_wall(b),
+            }])
+        }
     }
     fn to_wall(&self, p: Point2) -> Point2 {
         let q = rotate(p, self.angle);
@@ -428,6 +516,8 @@ impl Region for CircleRegion {
 /// line tests only the edges whose capsules reach it.
 struct PolygonRegion {
     edges: Vec<[Point2; 2]>,
+    /// Each edge's unit normal pointing into the region (the side of its band's line).
+    normals: Vec<Point2>,
     /// Half the pen width.
     r: f64,
     angle: f64,
@@ -455,10 +545,12 @@ impl PolygonRegion {
                 }
             }
         }
-        let (low, high) = edges.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), [a, b]| {
-            (lo.min(a[1]).min(b[1]), hi.max(a[1]).max(b[1]))
-        });
-        if !(high - low > 2.0 * r) {
+        let (low, high) = edges
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), [a, b]| {
+                (lo.min(a[1]).min(b[1]), hi.max(a[1]).max(b[1]))
+            });
+        if high - low <= 2.0 * r || (high - low).is_nan() {
             return no_room(r);
         }
         let base = low - r;
@@ -490,6 +582,7 @@ impl PolygonRegion {
             }
         }
         let mut region = PolygonRegion {
+            normals: Vec::new(),
             edges,
             r,
             angle,
@@ -499,10 +592,39 @@ impl PolygonRegion {
             low,
             high,
         };
+        // The inward normal: the side of the edge's midpoint, just off it, that is inside.
+        let size = (high - low).max(1e-300);
+        region.normals = region
+            .edges
+            .iter()
+            .map(|&[a, b]| {
+                let length = (b[0] - a[0]).hypot(b[1] - a[1]);
+                let n = [-(b[1] - a[1]) / length, (b[0] - a[0]) / length];
+                let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
+                let h = 1e-7 * size.min(length);
+                if region.inside([mid[0] + h * n[0], mid[1] + h * n[1]]) {
+                    n
+                } else {
+                    [-n[0], -n[1]]
+                }
+            })
+            .collect();
         let (low, high) = region.find_extent().ok_or(()).or_else(|()| no_room(r))?;
         region.low = low;
         region.high = high;
         Ok(region)
+    }
+
+    /// Even-odd inside test (a ray towards +along), over the edges near `p`'s line.
+    fn inside(&self, p: Point2) -> bool {
+        self.candidates(p[1])
+            .iter()
+            .map(|&i| self.edges[i as usize])
+            .filter(|[a, b]| (a[1] <= p[1]) != (b[1] <= p[1]))
+            .filter(|[a, b]| a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1]) > p[0])
+            .count()
+            % 2
+            == 1
     }
 
     fn candidates(&self, y: f64) -> &[u32] {
@@ -522,9 +644,8 @@ impl PolygonRegion {
         let probes = ((hi - lo) / h).ceil().max(1.0) as usize;
         let at = |j: usize| (lo + j as f64 * h).min(hi);
         let full = |y: f64| !self.intervals(y).is_empty();
-        let mut nonempty = (0..=probes).filter(|&j| full(at(j)));
-        let first = nonempty.next()?;
-        let last = nonempty.last().unwrap_or(first);
+        let first = (0..=probes).find(|&j| full(at(j)))?;
+        let last = (first..=probes).rev().find(|&j| full(at(j))).unwrap_or(first);
         let bisect = |mut empty: f64, mut inside: f64| {
             for _ in 0..100 {
                 let mid = 0.5 * (empty + inside);
@@ -543,13 +664,104 @@ impl PolygonRegion {
         let above = if last == probes { hi + h } else { at(last + 1) };
         Some((bisect(below, at(first)), bisect(above, at(last))))
     }
+
+    /// Whether the straight segment `ab` keeps `r` from every edge (to round-off).
+    fn segment_inside(&self, a: Point2, b: Point2) -> bool {
+        let limit = self.r * (1.0 - 1e-9);
+        let (y0, y1) = (a[1].min(b[1]), a[1].max(b[1]));
+        let mut seen: Vec<u32> = Vec::new();
+        let mut y = y0;
+        loop {
+            seen.extend_from_slice(self.candidates(y));
+            if y >= y1 {
+                break;
+            }
+            y = (y + self.step).min(y1);
+        }
+        seen.sort_unstable();
+        seen.dedup();
+        seen.iter().all(|&i| {
+            let [p, q] = self.edges[i as usize];
+            segment_distance(a, b, p, q) >= limit
+        })
+    }
+
+    /// Whether the point keeps `r` from every edge (to round-off).
+    fn point_inside(&self, p: Point2) -> bool {
+        let limit = self.r * (1.0 - 1e-9);
+        self.candidates(p[1]).iter().all(|&i| {
+            let [a, b] = self.edges[i as usize];
+            point_segment_squared(p, a, b).sqrt() >= limit
+        })
+    }
+
+    /// The band's line of edge `e`: a point on it and its direction.
+    fn band_line(&self, e: u32) -> (Point2, Point2) {
+        let [a, b] = self.edges[e as usize];
+        let n = self.normals[e as usize];
+        (
+            [a[0] + self.r * n[0], a[1] + self.r * n[1]],
+            [b[0] - a[0], b[1] - a[1]],
+        )
+    }
+
+    fn disk_center(&self, e: u32, end: u8) -> Point2 {
+        self.edges[e as usize][usize::from(end)]
+    }
+
+    /// Where two pieces of the inset outline meet: two bands' lines cross; a band and a
+    /// disk at an end of the band's edge touch at that end moved `r` along the normal.
+    /// `None` otherwise.
+    fn junction(&self, pa: Piece, pb: Piece) -> Option<Point2> {
+        match (pa, pb) {
+            (Piece::Band(e), Piece::Band(f)) => {
+                let ((p, u), (q, v)) = (self.band_line(e), self.band_line(f));
+                let det = u[0] * v[1] - u[1] * v[0];
+                if det.abs() < 1e-12 * u[0].hypot(u[1]) * v[0].hypot(v[1]) {
+                    return None;
+                }
+                let t = ((q[0] - p[0]) * v[1] - (q[1] - p[1]) * v[0]) / det;
+                Some([p[0] + t * u[0], p[1] + t * u[1]])
+            }
+            (Piece::Band(e), Piece::Disk(f, end)) | (Piece::Disk(f, end), Piece::Band(e)) => {
+                let c = self.disk_center(f, end);
+                let n = self.normals[e as usize];
+                self.edges[e as usize]
+                    .into_iter()
+                    .find(|&v| v == c)
+                    .map(|v| [v[0] + self.r * n[0], v[1] + self.r * n[1]])
+            }
+            _ => None,
+        }
+    }
+
+    /// The piece's path from `a` to `b` (both on it), if it keeps inside.
+    fn along(&self, piece: Piece, a: Point2, b: Point2) -> Option<Segment> {
+        match piece {
+            Piece::Band(_) => self.segment_inside(a, b).then(|| Segment::Line {
+                start: self.to_wall(a),
+                end: self.to_wall(b),
+            }),
+            Piece::Disk(e, end) => {
+                let c = self.disk_center(e, end);
+                let arc = arc_between(c, self.r, a, b, self.angle, [0.0, 0.0]);
+                let inside = (1..8).all(|k| {
+                    let p = arc.at(arc.length() * k as f64 / 8.0).position;
+                    self.point_inside(rotate(p, -self.angle))
+                });
+                inside.then_some(arc)
+            }
+        }
+    }
 }
 
 /// The `x` interval where `alpha x + beta` lies in `[lo, hi]` (all of it or none when
 /// `alpha` is 0).
 fn linear_interval(alpha: f64, beta: f64, lo: f64, hi: f64) -> Option<(f64, f64)> {
     if alpha.abs() < 1e-300 {
-        return (lo..=hi).contains(&beta).then_some((f64::NEG_INFINITY, f64::INFINITY));
+        return (lo..=hi)
+            .contains(&beta)
+            .then_some((f64::NEG_INFINITY, f64::INFINITY));
     }
     let (x0, x1) = ((lo - beta) / alpha, (hi - beta) / alpha);
     Some((x0.min(x1), x0.max(x1)))
@@ -557,22 +769,20 @@ fn linear_interval(alpha: f64, beta: f64, lo: f64, hi: f64) -> Option<(f64, f64)
 
 /// The interval of `x` where `(x, y)` is closer than `r` to segment `ab`: the line `y`
 /// through the segment's capsule (the hull of the two end disks and the band along it,
-/// convex, so one interval).
-fn capsule_interval(a: Point2, b: Point2, r: f64, y: f64) -> Option<(f64, f64)> {
-    let mut out: Option<(f64, f64)> = None;
-    let mut add = |piece: (f64, f64)| {
+/// convex, so one interval), with the piece each end lies on (0: the disk about `a`, 1:
+/// about `b`, 2: the band).
+fn capsule_interval(a: Point2, b: Point2, r: f64, y: f64) -> Option<(f64, f64, u8, u8)> {
+    let mut out: Option<(f64, f64, u8, u8)> = None;
+    let mut add = |(lo, hi): (f64, f64), piece: u8| {
         out = Some(match out {
-            None => piece,
-            Some((lo, hi)) => (lo.min(piece.0), hi.max(piece.1)),
+            None => (lo, hi, piece, piece),
+            Some((l, h, pl, ph)) => {
+                let (l, pl) = if lo < l { (lo, piece) } else { (l, pl) };
+                let (h, ph) = if hi > h { (hi, piece) } else { (h, ph) };
+                (l, h, pl, ph)
+            }
         });
     };
-    for p in [a, b] {
-        let dy = y - p[1];
-        if dy.abs() < r {
-            let half = (r * r - dy * dy).sqrt();
-            add((p[0] - half, p[0] + half));
-        }
-    }
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let length = dx.hypot(dy);
     let (ux, uy) = (dx / length, dy / length);
@@ -582,7 +792,14 @@ fn capsule_interval(a: Point2, b: Point2, r: f64, y: f64) -> Option<(f64, f64)> 
     if let (Some(p), Some(q)) = (along, across) {
         let (lo, hi) = (p.0.max(q.0), p.1.min(q.1));
         if lo <= hi {
-            add((lo, hi));
+            add((lo, hi), 2);
+        }
+    }
+    for (k, p) in [a, b].into_iter().enumerate() {
+        let dy = y - p[1];
+        if dy.abs() < r {
+            let half = (r * r - dy * dy).sqrt();
+            add((p[0] - half, p[0] + half), k as u8);
         }
     }
     out
@@ -624,7 +841,7 @@ impl Region for PolygonRegion {
         Some((self.low, self.high))
     }
 
-    fn intervals(&self, y: f64) -> Vec<(f64, f64)> {
+    fn intervals(&self, y: f64) -> Vec<Pass> {
         let candidates = self.candidates(y);
         let mut crossings: Vec<f64> = candidates
             .iter()
@@ -633,20 +850,23 @@ impl Region for PolygonRegion {
             .map(|[a, b]| a[0] + (y - a[1]) * (b[0] - a[0]) / (b[1] - a[1]))
             .collect();
         crossings.sort_by(f64::total_cmp);
-        let mut blocked: Vec<(f64, f64)> = candidates
+        let mut blocked: Vec<(f64, f64, Piece, Piece)> = candidates
             .iter()
             .filter_map(|&i| {
                 let [a, b] = self.edges[i as usize];
-                capsule_interval(a, b, self.r, y)
+                capsule_interval(a, b, self.r, y).map(|(lo, hi, plo, phi)| {
+                    let piece = |p: u8| if p == 2 { Piece::Band(i) } else { Piece::Disk(i, p) };
+                    (lo, hi, piece(plo), piece(phi))
+                })
             })
             .collect();
         blocked.sort_by(|p, q| p.0.total_cmp(&q.0));
         let mut out = Vec::new();
         for pair in crossings.chunks_exact(2) {
             // What [pair[0], pair[1]] keeps once the blocked intervals are taken out.
-            let mut from = pair[0];
-            let to = pair[1];
-            for &(lo, hi) in &blocked {
+            let (mut from, to) = (pair[0], pair[1]);
+            let mut start = None;
+            for &(lo, hi, plo, phi) in &blocked {
                 if hi <= from {
                     continue;
                 }
@@ -654,29 +874,51 @@ impl Region for PolygonRegion {
                     break;
                 }
                 if lo > from {
-                    out.push((from, lo));
+                    out.push(Pass {
+                        from,
+                        to: lo,
+                        start,
+                        end: Some(plo),
+                    });
                 }
-                from = from.max(hi);
+                from = hi;
+                start = Some(phi);
                 if from >= to {
                     break;
                 }
             }
             if from < to {
-                out.push((from, to));
+                out.push(Pass {
+                    from,
+                    to,
+                    start,
+                    end: None,
+                });
             }
         }
         out
     }
 
-    fn link_inside(&self, a: Point2, b: Point2) -> bool {
-        let limit = self.r * (1.0 - 1e-9);
-        let mut seen = self.candidates(a[1]).to_vec();
-        seen.extend_from_slice(self.candidates(b[1]));
-        seen.sort_unstable();
-        seen.dedup();
-        seen.iter().all(|&i| {
-            let [p, q] = self.edges[i as usize];
-            segment_distance(a, b, p, q) >= limit
+    fn link(&self, a: Point2, pa: Option<Piece>, b: Point2, pb: Option<Piece>) -> Option<Vec<Segment>> {
+        if let (Some(pa), Some(pb)) = (pa, pb) {
+            let (lo, hi) = (a[1].min(b[1]), a[1].max(b[1]));
+            let tolerance = 1e-9 * (hi - lo);
+            let path = if pa == pb {
+                self.along(pa, a, b).map(|s| vec![s])
+            } else {
+                self.junction(pa, pb)
+                    .filter(|x| x[1] >= lo - tolerance && x[1] <= hi + tolerance)
+                    .and_then(|x| Some(vec![self.along(pa, a, x)?, self.along(pb, x, b)?]))
+            };
+            if let Some(path) = path {
+                return Some(path);
+            }
+        }
+        self.segment_inside(a, b).then(|| {
+            vec![Segment::Line {
+                start: self.to_wall(a),
+                end: self.to_wall(b),
+            }]
         })
     }
 
@@ -703,7 +945,10 @@ fn twice_area(ring: &[Point2]) -> f64 {
 fn is_convex(ring: &[Point2]) -> bool {
     let n = ring.len();
     let sign = twice_area(ring).signum();
-    let size = ring.iter().fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs())).max(1e-300);
+    let size = ring
+        .iter()
+        .fold(0.0f64, |m, p| m.max(p[0].abs()).max(p[1].abs()))
+        .max(1e-300);
     let mut turning = 0.0;
     for k in 0..n {
         let (a, b, c) = (ring[k], ring[(k + 1) % n], ring[(k + 2) % n]);
@@ -863,13 +1108,15 @@ mod tests {
     fn capsule_interval_of_a_horizontal_edge() {
         // Edge from (0,0) to (1,0), r = 0.1: at y = 0.05 the capsule spans x in
         // [-sqrt(0.01 - 0.0025), 1 + sqrt(0.0075)].
-        let (lo, hi) = capsule_interval([0.0, 0.0], [1.0, 0.0], 0.1, 0.05).unwrap();
+        let (lo, hi, plo, phi) = capsule_interval([0.0, 0.0], [1.0, 0.0], 0.1, 0.05).unwrap();
         let half = 0.0075f64.sqrt();
         assert!((lo + half).abs() < 1e-15 && (hi - 1.0 - half).abs() < 1e-15);
+        assert_eq!((plo, phi), (0, 1), "the ends are on the end disks");
         assert!(capsule_interval([0.0, 0.0], [1.0, 0.0], 0.1, 0.2).is_none());
         // A vertical edge: the band is |x| <= r along the edge.
-        let (lo, hi) = capsule_interval([0.0, 0.0], [0.0, 1.0], 0.1, 0.5).unwrap();
+        let (lo, hi, plo, phi) = capsule_interval([0.0, 0.0], [0.0, 1.0], 0.1, 0.5).unwrap();
         assert!((lo + 0.1).abs() < 1e-15 && (hi - 0.1).abs() < 1e-15);
+        assert_eq!((plo, phi), (2, 2), "the ends are on the band");
     }
 
     #[test]

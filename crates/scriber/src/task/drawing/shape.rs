@@ -7,8 +7,8 @@ use super::svg::{svg_drawing, SvgOptions};
 use super::text::{text_strokes, TextOptions};
 use crate::error::{Error, Result};
 use crate::limits::{
-    self, show, MAX_COORDINATE_M, MAX_DRAWING_SIZE_M, MAX_POLYGON_SIDES, MAX_SEGMENTS, MAX_SHAPES, MAX_TEXT_CHARS,
-    MIN_DRAWING_SIZE_M,
+    self, show, MAX_COORDINATE_M, MAX_DRAWING_SIZE_M, MAX_POLYGON_SIDES, MAX_SEGMENTS, MAX_SHAPES,
+    MAX_TEXT_CHARS, MIN_DRAWING_SIZE_M,
 };
 use crate::math::Point2;
 use serde::Deserialize;
@@ -41,7 +41,10 @@ mod key {
         named("points", exact_list(d))
     }
     pub fn outline<'de, D: Deserializer<'de>>(d: D) -> Result<Box<super::Shape>, D::Error> {
-        named("outline", <super::Shape as serde::Deserialize>::deserialize(d).map(Box::new))
+        named(
+            "outline",
+            <super::Shape as serde::Deserialize>::deserialize(d).map(Box::new),
+        )
     }
     pub fn holes<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<super::Shape>, D::Error> {
         named("holes", <Vec<super::Shape> as serde::Deserialize>::deserialize(d))
@@ -363,15 +366,15 @@ fn outline_ring(shape: &Shape, field: &str, outside: bool) -> Result<Vec<Point2>
             return Err(Error::InvalidScenario {
                 field: field.to_string(),
                 problem: format!(
-                    "a fill's outline or hole is a closed shape (rectangle, polygon, circle, arch or a closed \
+                "a fill's outline or hole is a closed shape (rectangle, polygon, circle, arch or a closed \
                      polyline), not a `{}`{}",
-                    other.kind(),
-                    if matches!(other, Shape::Svg { .. }) {
-                        " (an svg shape hatches its filled paths itself: give it `fill`)"
-                    } else {
-                        ""
-                    }
-                ),
+                other.kind(),
+                if matches!(other, Shape::Svg { .. }) {
+                    " (an svg shape hatches its filled paths itself: give it `fill`)"
+                } else {
+                    ""
+                }
+            ),
             })
         }
     }
@@ -388,7 +391,8 @@ fn outline_ring(shape: &Shape, field: &str, outside: bool) -> Result<Vec<Point2>
             } => {
                 let n = (sweep.abs() / step).ceil().max(1.0) as usize;
                 let delta = sweep / n as f64;
-                let at = |angle: f64, rho: f64| [center[0] + rho * angle.cos(), center[1] + rho * angle.sin()];
+                let at =
+                    |angle: f64, rho: f64| [center[0] + rho * angle.cos(), center[1] + rho * angle.sin()];
                 ring.push(at(start_angle, radius));
                 if outside {
                     let rho = radius / (delta / 2.0).cos();
@@ -534,7 +538,10 @@ impl Shape {
                         if holes.len() > MAX_SHAPES {
                             return Err(Error::InvalidScenario {
                                 field: format!("{field}.holes"),
-                                problem: format!("has {} holes, more than the limit of {MAX_SHAPES}", holes.len()),
+                                problem: format!(
+                                    "has {} holes, more than the limit of {MAX_SHAPES}",
+                                    holes.len()
+                                ),
                             });
                         }
                         for (j, hole) in holes.iter().enumerate() {

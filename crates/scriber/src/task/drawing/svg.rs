@@ -185,7 +185,12 @@ pub fn svg_drawing_from_str(svg: &str, source_name: &str, options: &SvgOptions) 
 
     let mut subpaths = Vec::new();
     let mut fill_names = Vec::new();
-    collect_subpaths(tree.root(), kurbo::Affine::IDENTITY, &mut subpaths, &mut fill_names);
+    collect_subpaths(
+        tree.root(),
+        kurbo::Affine::IDENTITY,
+        &mut subpaths,
+        &mut fill_names,
+    );
     let Some(bounds) = bounding_box(&subpaths) else {
         return Err(fail(
             "no drawable geometry: no visible path, line or shape (SVG text and images are not drawn)".into(),

@@ -84,7 +84,10 @@ fn assert_inset(strokes: &[Vec<Segment>], rings: &[Vec<[f64; 2]>], r: f64) {
     for p in points(strokes, 40) {
         assert!(inside(rings, p), "{p:?} is outside the outline");
         let d = edge_distance(rings, p);
-        assert!(d >= r - EPS, "{p:?} is {d} m from an edge, less than the pen radius {r}");
+        assert!(
+            d >= r - EPS,
+            "{p:?} is {d} m from an edge, less than the pen radius {r}"
+        );
     }
 }
 
@@ -98,7 +101,10 @@ fn coverage(strokes: &[Vec<Segment>], rings: &[Vec<[f64; 2]>], r: f64, box_: [f6
         .flat_map(|s| {
             let per = if matches!(s, Segment::Arc { .. }) { 400 } else { 1 };
             (0..per).map(move |k| {
-                let (l, m) = (s.length() * k as f64 / per as f64, s.length() * (k + 1) as f64 / per as f64);
+                let (l, m) = (
+                    s.length() * k as f64 / per as f64,
+                    s.length() * (k + 1) as f64 / per as f64,
+                );
                 (s.at(l).position, s.at(m).position)
             })
         })
@@ -116,11 +122,14 @@ fn coverage(strokes: &[Vec<Segment>], rings: &[Vec<[f64; 2]>], r: f64, box_: [f6
             }
             let d = pieces
                 .iter()
-                .map(|&(a, b)| if a == b { (a[0] - p[0]).hypot(a[1] - p[1]) } else { point_segment(p, a, b) })
+                .map(|&(a, b)| {
+                    if a == b {
+                        (a[0] - p[0]).hypot(a[1] - p[1])
+                    } else {
+                        point_segment(p, a, b)
+                    }
+                })
                 .fold(f64::INFINITY, f64::min);
-            if d > worst && std::env::var("FILL_DEBUG").is_ok() {
-                eprintln!("worst so far {d} at {p:?}");
-            }
             worst = worst.max(d);
         }
     }
@@ -150,23 +159,40 @@ fn a_rectangle_is_hatched_by_hand_counted_passes_in_one_stroke() {
     let inner_h = height - pen;
     let n = (inner_h / s).floor() as usize + 1;
     assert_eq!(n, 23);
-    let passes: Vec<&Segment> = got[0].iter().filter(|s| (s.start()[1] - s.end()[1]).abs() < EPS).collect();
-    let links: Vec<&Segment> = got[0].iter().filter(|s| (s.start()[0] - s.end()[0]).abs() < EPS).collect();
+    let passes: Vec<&Segment> = got[0]
+        .iter()
+        .filter(|s| (s.start()[1] - s.end()[1]).abs() < EPS)
+        .collect();
+    let links: Vec<&Segment> = got[0]
+        .iter()
+        .filter(|s| (s.start()[0] - s.end()[0]).abs() < EPS)
+        .collect();
     assert_eq!(passes.len(), n);
     assert_eq!(links.len(), n - 1);
     assert_eq!(got[0].len(), 2 * n - 1);
     let first = y + pen / 2.0 + (inner_h - (n - 1) as f64 * s) / 2.0;
     for (k, pass) in passes.iter().enumerate() {
-        assert!((pass.start()[1] - (first + k as f64 * s)).abs() < EPS, "pass {k} at {:?}", pass.start());
+        assert!(
+            (pass.start()[1] - (first + k as f64 * s)).abs() < EPS,
+            "pass {k} at {:?}",
+            pass.start()
+        );
         assert!((pass.length() - (width - pen)).abs() < EPS);
-        let xs = [pass.start()[0].min(pass.end()[0]), pass.start()[0].max(pass.end()[0])];
+        let xs = [
+            pass.start()[0].min(pass.end()[0]),
+            pass.start()[0].max(pass.end()[0]),
+        ];
         assert!((xs[0] - (x + pen / 2.0)).abs() < EPS && (xs[1] - (x + width - pen / 2.0)).abs() < EPS);
     }
     for link in &links {
         assert!((link.length() - s).abs() < EPS);
     }
     let by_hand = n as f64 * (width - pen) + (n - 1) as f64 * s;
-    assert!((total_length(&got) - by_hand).abs() < 1e-9, "{} vs {by_hand}", total_length(&got));
+    assert!(
+        (total_length(&got) - by_hand).abs() < 1e-9,
+        "{} vs {by_hand}",
+        total_length(&got)
+    );
     let ring = vec![rectangle_ring(x, y, width, height)];
     assert_inset(&got, &ring, pen / 2.0);
     // Every point of the inset rectangle is within s/2 of a pass (the centred layout
@@ -175,8 +201,28 @@ fn a_rectangle_is_hatched_by_hand_counted_passes_in_one_stroke() {
     assert!(worst <= s / 2.0 + EPS, "coverage {worst} > {}", s / 2.0);
 }
 
+/// How far a point of the inset region can be from the drawn passes of a convex ring at
+/// spacing `s`, passes at `angle`: half a spacing along the passes' lines, and at a corner on
+/// the side where a band has no link (boustrophedon links every other band on each side),
+/// the corner's apex between a pass ending on one edge, `a` below it, and the next ending on
+/// the other, `s - a` above: `min(a / sin phi1, (s - a) / sin phi2)`, at most
+/// `s / (sin phi1 + sin phi2)`, with `phi` the edges' angles to the passes.
+fn corner_bound(ring: &[[f64; 2]], s: f64, angle: f64) -> f64 {
+    let n = ring.len();
+    let phi = |a: [f64; 2], b: [f64; 2]| {
+        let t = (b[1] - a[1]).atan2(b[0] - a[0]) - angle;
+        t.sin().abs()
+    };
+    (0..n)
+        .map(|k| {
+            let (a, b, c) = (ring[(k + n - 1) % n], ring[k], ring[(k + 1) % n]);
+            s / (phi(a, b) + phi(b, c))
+        })
+        .fold(s / 2.0, f64::max)
+}
+
 /// Angled passes over convex outlines: one stroke each, inside the inset, covering it to
-/// half a spacing.
+/// half a spacing, or the corner bound above.
 #[test]
 fn convex_outlines_fill_in_one_stroke_at_any_angle() {
     let (pen, s) = (0.004, 0.01);
@@ -188,14 +234,29 @@ fn convex_outlines_fill_in_one_stroke_at_any_angle() {
     assert_eq!(rect.len(), 1);
     assert_inset(&rect, &ring, pen / 2.0);
     let worst = coverage(&rect, &ring, pen / 2.0, [0.0, 0.0, 0.3, 0.2], 100);
-    assert!(worst <= s / 2.0 + EPS, "rotated rectangle coverage {worst}");
-    // Every pass runs at 30 degrees.
-    let passes: Vec<&Segment> = rect[0].iter().filter(|seg| seg.length() > 2.0 * s).collect();
-    for pass in &passes {
-        let (a, b) = (pass.start(), pass.end());
+    let bound = corner_bound(&ring[0], s, 30f64.to_radians());
+    assert!((bound - s / (0.5 + 0.75f64.sqrt())).abs() < 1e-15);
+    assert!(
+        worst <= bound + EPS,
+        "rotated rectangle coverage {worst} > {bound}"
+    );
+    // The passes run at 30 degrees, n = floor(E / s) + 1 of them for the inset's extent
+    // across them E = (W - w) sin 30 + (H - w) cos 30; the links follow the edges (0 or 90).
+    let extent = (0.3 - pen) * 0.5 + (0.2 - pen) * 0.75f64.sqrt();
+    let mut passes = 0;
+    for seg in &rect[0] {
+        let (a, b) = (seg.start(), seg.end());
         let angle = (b[1] - a[1]).atan2(b[0] - a[0]).to_degrees().rem_euclid(180.0);
-        assert!((angle - 30.0).abs() < 1e-7, "pass at {angle} deg");
+        if (angle - 30.0).abs() < 1e-7 {
+            passes += 1;
+        } else {
+            assert!(
+                angle.abs() < 1e-7 || (angle - 90.0).abs() < 1e-7 || (angle - 180.0).abs() < 1e-7,
+                "a link at {angle}"
+            );
+        }
     }
+    assert_eq!(passes, (extent / s).floor() as usize + 1);
 
     // A hexagon at 17 degrees.
     let hexagon = strokes(&format!(
@@ -209,9 +270,10 @@ fn convex_outlines_fill_in_one_stroke_at_any_angle() {
         })
         .collect();
     assert_eq!(hexagon.len(), 1);
-    assert_inset(&hexagon, &[ring.clone()], pen / 2.0);
+    assert_inset(&hexagon, std::slice::from_ref(&ring), pen / 2.0);
+    let bound = corner_bound(&ring, s, 17f64.to_radians());
     let worst = coverage(&hexagon, &[ring], pen / 2.0, [0.0, 0.1, 0.2, 0.3], 100);
-    assert!(worst <= s / 2.0 + EPS, "hexagon coverage {worst}");
+    assert!(worst <= bound + EPS, "hexagon coverage {worst} > {bound}");
 
     // A circle: passes end on the circle of radius R - w/2 (exactly: no polygon).
     let (radius, c) = (0.05, [0.3, -0.1]);
@@ -231,8 +293,13 @@ fn convex_outlines_fill_in_one_stroke_at_any_angle() {
     }
     // n = floor(2 (R - w/2) / s) + 1 chords, every end on the inset circle.
     let n = (2.0 * (radius - pen / 2.0) / s).floor() as usize + 1;
-    let chords = circle[0].iter().filter(|seg| seg.length() > s * 1.5).count();
-    assert!(chords >= n - 2 && chords <= n, "{chords} long chords of {n}");
+    let at_40 = |seg: &&Segment| {
+        let (a, b) = (seg.start(), seg.end());
+        matches!(seg, Segment::Line { .. })
+            && ((b[1] - a[1]).atan2(b[0] - a[0]).to_degrees().rem_euclid(180.0) - 40.0).abs() < 1e-7
+    };
+    let chords = circle[0].iter().filter(at_40).count();
+    assert_eq!(chords, n, "{chords} chords of {n}");
     assert!(on_circle >= 2 * chords);
 }
 
@@ -243,7 +310,16 @@ fn convex_outlines_fill_in_one_stroke_at_any_angle() {
 #[test]
 fn a_u_shape_takes_two_strokes_and_stays_inside() {
     let (pen, s) = (0.006, 0.01);
-    let u = vec![[0.0, 0.0], [0.3, 0.0], [0.3, 0.3], [0.2, 0.3], [0.2, 0.1], [0.1, 0.1], [0.1, 0.3], [0.0, 0.3]];
+    let u = vec![
+        [0.0, 0.0],
+        [0.3, 0.0],
+        [0.3, 0.3],
+        [0.2, 0.3],
+        [0.2, 0.1],
+        [0.1, 0.1],
+        [0.1, 0.3],
+        [0.0, 0.3],
+    ];
     let points_text: Vec<String> = u.iter().map(|p| format!("[{}, {}]", p[0], p[1])).collect();
     let got = strokes(&format!(
         "shape = \"fill\"\noutline = {{ shape = \"polyline\", closed = true, points = [{}] }}\nspacing = {s}\npen_width = {pen}",
@@ -267,7 +343,10 @@ fn a_holed_square_takes_two_strokes_and_keeps_off_the_hole() {
          holes = [{{ shape = \"rectangle\", corner = [0.1, 0.1], width = 0.1, height = 0.1 }}]\nspacing = {s}\npen_width = {pen}"
     ));
     assert_eq!(got.len(), 2);
-    let rings = vec![rectangle_ring(0.0, 0.0, 0.3, 0.3), rectangle_ring(0.1, 0.1, 0.1, 0.1)];
+    let rings = vec![
+        rectangle_ring(0.0, 0.0, 0.3, 0.3),
+        rectangle_ring(0.1, 0.1, 0.1, 0.1),
+    ];
     assert_inset(&got, &rings, pen / 2.0);
     let worst = coverage(&got, &rings, pen / 2.0, [0.0, 0.0, 0.3, 0.3], 120);
     assert!(worst <= s / 2.0 + EPS, "holed coverage {worst}");
@@ -278,7 +357,10 @@ fn a_holed_square_takes_two_strokes_and_keeps_off_the_hole() {
          holes = [{{ shape = \"circle\", center = [0.15, 0.15], radius = 0.05 }}]\nspacing = {s}\npen_width = {pen}\nangle_deg = 45"
     ));
     for p in points(&disk, 40) {
-        assert!((p[0] - 0.15).hypot(p[1] - 0.15) >= 0.05 + pen / 2.0 - EPS, "{p:?} in the hole's band");
+        assert!(
+            (p[0] - 0.15).hypot(p[1] - 0.15) >= 0.05 + pen / 2.0 - EPS,
+            "{p:?} in the hole's band"
+        );
     }
 }
 
@@ -288,7 +370,9 @@ fn depth_in_rectangle(p: [f64; 2], x: f64, y: f64, w: f64, h: f64) -> f64 {
 }
 
 /// A spiral of a rectangle: loops at depths r, r + s, ... below the outline, the last at
-/// max(r, H/2 - s/2); one stroke; covers the inset to s/2.
+/// max(r, H/2 - s/2); one stroke. It covers the inset to s/2 along the edges; at a corner
+/// of interior angle theta the loops' corners lie on its bisector s / sin(theta/2) apart, so
+/// the point midway is s / (2 sin(theta/2)) from both: s / sqrt(2) for a rectangle.
 #[test]
 fn a_spiral_has_loops_a_spacing_apart() {
     let (x, y, w, h, pen, s) = (0.0, 0.0, 0.4, 0.3, 0.01, 0.02);
@@ -303,10 +387,9 @@ fn a_spiral_has_loops_a_spacing_apart() {
     let mut depths: Vec<f64> = Vec::new();
     for seg in &got[0] {
         let d = |t: f64| depth_in_rectangle(seg.at(seg.length() * t).position, x, y, w, h);
-        if (d(0.0) - d(0.5)).abs() < EPS && (d(1.0) - d(0.5)).abs() < EPS {
-            if !depths.iter().any(|&e| (e - d(0.5)).abs() < 1e-7) {
-                depths.push(d(0.5));
-            }
+        let level = (d(0.0) - d(0.5)).abs() < EPS && (d(1.0) - d(0.5)).abs() < EPS;
+        if level && !depths.iter().any(|&e| (e - d(0.5)).abs() < 1e-7) {
+            depths.push(d(0.5));
         }
     }
     depths.sort_by(f64::total_cmp);
@@ -319,7 +402,7 @@ fn a_spiral_has_loops_a_spacing_apart() {
     }
     assert!((depths[regular] - last).abs() < EPS);
     let worst = coverage(&got, &ring, r, [x, y, x + w, y + h], 120);
-    assert!(worst <= s / 2.0 + EPS, "spiral coverage {worst}");
+    assert!(worst <= s / 2f64.sqrt() + EPS, "spiral coverage {worst}");
 
     // A circle's spiral: arcs of radius R - r - k s, the last s/2, joined by radial links.
     let radius = 0.1;
@@ -419,25 +502,44 @@ fn svg_fill_hatches_filled_paths_only() {
     };
     let plain = svg("").strokes("shapes[0]").unwrap();
     assert_eq!(plain.len(), 3, "two subpaths and a line");
-    let filled = svg("fill = { spacing = 0.004, pen_width = 0.002 }").strokes("shapes[0]").unwrap();
+    let filled = svg("fill = { spacing = 0.004, pen_width = 0.002 }")
+        .strokes("shapes[0]")
+        .unwrap();
     assert_eq!(&filled[..3], &plain[..], "the outlines come first, unchanged");
     let hatch = &filled[3..];
-    assert_eq!(hatch.len(), 2, "the ring is two strokes: below and above the hole");
+    assert_eq!(
+        hatch.len(),
+        2,
+        "the ring is two strokes: below and above the hole"
+    );
     // Wall coordinates: the ring spans x in [-0.05, 0.05], y in [-0.01, 0.05] (y up), the
     // hole x in [-0.03, 0.03], y in [0.01, 0.03].
-    let rings = vec![rectangle_ring(-0.05, -0.01, 0.1, 0.06), rectangle_ring(-0.03, 0.01, 0.06, 0.02)];
+    let rings = vec![
+        rectangle_ring(-0.05, -0.01, 0.1, 0.06),
+        rectangle_ring(-0.03, 0.01, 0.06, 0.02),
+    ];
     assert_inset(hatch, &rings, 0.001 - 1e-6);
     let worst = coverage(hatch, &rings, 0.001 + 1e-6, [-0.05, -0.01, 0.05, 0.05], 100);
     assert!(worst <= 0.002 + 1e-6, "svg coverage {worst}");
     assert!(svg("fill = true").strokes("shapes[0]").unwrap().len() > 3);
     assert_eq!(svg("fill = false").strokes("shapes[0]").unwrap(), plain);
-    let bad = svg("fill = { spacing = 0 }").strokes("shapes[0]").unwrap_err().to_string();
+    let bad = svg("fill = { spacing = 0 }")
+        .strokes("shapes[0]")
+        .unwrap_err()
+        .to_string();
     assert!(bad.contains("shapes[0].fill.spacing"), "{bad}");
-    let spiral = svg("fill = { pattern = \"spiral\" }").strokes("shapes[0]").unwrap_err().to_string();
-    assert!(spiral.contains("shapes[0].fill.pattern") && spiral.contains("path \"ring\""), "{spiral}");
-    let unknown = error(&format!(
-        "shape = \"svg\"\nfile = \"x.svg\"\nwidth = 0.1\nfill = {{ spasing = 0.01 }}"
-    ));
-    assert!(unknown.contains("fill") && unknown.contains("spasing"), "{unknown}");
+    let spiral = svg("fill = { pattern = \"spiral\" }")
+        .strokes("shapes[0]")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        spiral.contains("shapes[0].fill.pattern") && spiral.contains("path \"ring\""),
+        "{spiral}"
+    );
+    let unknown = error("shape = \"svg\"\nfile = \"x.svg\"\nwidth = 0.1\nfill = { spasing = 0.01 }");
+    assert!(
+        unknown.contains("fill") && unknown.contains("spasing"),
+        "{unknown}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
