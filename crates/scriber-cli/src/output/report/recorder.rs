@@ -316,6 +316,85 @@ mod tests {
         }
     }
 
+    /// The TCP axes of every replay sample, what the page draws at the pen tip: a
+    /// right-handed orthonormal frame whose z runs along the pen (the chain's last segment of
+    /// any length) to the tip, pressed into the wall while the pen is down, and turned from
+    /// the first sample's frame by the orientation error the simulation reports.
+    #[test]
+    fn tcp_axes_are_the_pen_frame() {
+        let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/ur5-urdf-pen.toml");
+        let scenarios = [
+            Scenario::report(),
+            Scenario::load(std::path::Path::new(urdf)).expect("the URDF pen example loads"),
+        ];
+        for scenario in scenarios {
+            let name = scenario.name.clone();
+            let mut recorder = RunRecorder::new(&scenario, true);
+            let mut drift = Vec::new();
+            let summary = simulate(&scenario.task, |s| {
+                recorder.add(s);
+                drift.push((s.time, s.orientation_error));
+                ControlFlow::Continue(())
+            })
+            .expect("the scenario runs");
+            let run = DrawRun::new(&scenario, summary, 0.0);
+            let report = recorder.finish().report_data(&run).expect("a report");
+            let replay = &report.replay;
+            let (k, n) = (replay.points_per_sample, replay.time.len());
+            assert_eq!(replay.tcp_axes.len(), 9 * n, "{name}");
+            let normal = scenario.task.wall.normal;
+            let frame = |i: usize| {
+                let a = &replay.tcp_axes[9 * i..9 * i + 9];
+                scriber::math::Mat3::from_column_slice(a)
+            };
+            let first = frame(0);
+            // Entries are rounded to 1e-5.
+            let tol = 1e-4;
+            for i in 0..n {
+                let r = frame(i);
+                let (x, y, z): (Vec3, Vec3, Vec3) =
+                    (r.column(0).into(), r.column(1).into(), r.column(2).into());
+                assert!(
+                    (r.transpose() * r - scriber::math::Mat3::identity()).abs().max() < tol,
+                    "{name} sample {i}: not orthonormal: {r}"
+                );
+                assert!(
+                    (x.cross(&y) - z).norm() < tol,
+                    "{name} sample {i}: not right-handed"
+                );
+                let point =
+                    |j: usize| Vec3::from_column_slice(&replay.chain[3 * (k * i + j)..3 * (k * i + j + 1)]);
+                let tip = point(k - 1);
+                let pen = (0..k - 1)
+                    .rev()
+                    .map(|j| tip - point(j))
+                    .find(|d| d.norm() > 1e-3)
+                    .expect("a chain with some length");
+                assert!(
+                    (pen.normalize() - z).norm() < tol,
+                    "{name} sample {i}: z {z:?} is not along the pen {pen:?}"
+                );
+                if replay.pen_down[i] {
+                    assert!(
+                        z.dot(&normal) < -0.99,
+                        "{name} sample {i}: the pen is not pressed into the wall"
+                    );
+                }
+                let error = drift
+                    .iter()
+                    .find(|(t, _)| *t == replay.time[i])
+                    .expect("a sample at that time")
+                    .1;
+                // |R - R0| (Frobenius) is 2 sqrt(2) sin(angle / 2): well-conditioned near zero.
+                let angle = 2.0 * ((r - first).norm() / (2.0 * 2f64.sqrt())).min(1.0).asin();
+                assert!(
+                    (angle - error).abs() < 1e-4,
+                    "{name} sample {i}: turned {angle} rad from the start, the simulation says {error}"
+                );
+            }
+        }
+    }
+
     /// The chain ends at the TCP the simulation reports at the same time, and the drawn path
     /// is its projection on the wall.
     #[test]
