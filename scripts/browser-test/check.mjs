@@ -135,10 +135,14 @@ async function checkTcpAxes(page, file, when) {
       const cx = Math.round(x.screen[0] * ratio), cy = c.height - Math.round(x.screen[1] * ratio);
       const px = new Uint8Array(4 * (2 * half + 1) ** 2);
       g.readPixels(cx - half, cy - half, 2 * half + 1, 2 * half + 1, g.RGBA, g.UNSIGNED_BYTE, px);
-      let match = 0;
-      for (let k = 0; k < px.length; k += 4)
+      // The disc in the axis's colour, and its white letter (nothing else in the scene is
+      // that white: the background is #eef1f5, the wall and the arm are shaded).
+      let match = 0, white = 0;
+      for (let k = 0; k < px.length; k += 4) {
         if (Math.abs(px[k] - want[0]) + Math.abs(px[k + 1] - want[1]) + Math.abs(px[k + 2] - want[2]) < 90) match++;
-      return { ...x, match, of: px.length / 4 };
+        if (px[k] >= 250 && px[k + 1] >= 250 && px[k + 2] >= 250) white++;
+      }
+      return { ...x, match, white, of: px.length / 4 };
     });
     return { tip, axes, shown, scale: R.scale, legend: document.getElementById("tcp-legend").textContent.replace(/\s+/g, " ") };
   });
@@ -152,7 +156,10 @@ async function checkTcpAxes(page, file, when) {
     const expected = got.tip.map((v, k) => v + unit[k] * x.length);
     if (!near(x.label, expected, 1e-6 * got.scale)) fail(file, `${when}: the ${x.axis} label is at ${x.label}, not past the ${x.axis} arrow's tip (${expected})`);
     // A share only: another label may overlap this one where an axis points at the camera.
-    if (x.match < x.of / 8) fail(file, `${when}: the ${x.axis} label does not show on the canvas (${x.match} of ${x.of} pixels in ${x.colour} at ${x.screen.map((v) => v.toFixed(0))})`);
+    if (x.match < x.of / 8 || x.white < 4)
+      fail(file, `${when}: the ${x.axis} label does not show on the canvas (of ${x.of} pixels at ${x.screen.map((v) => v.toFixed(0))}, ` +
+        `${x.match} in ${x.colour} and ${x.white} white)`);
+    if (process.env.VERBOSE) console.log(`${when}: ${x.axis} label at ${x.screen.map((v) => v.toFixed(0))}: ${x.match} of ${x.of} pixels in ${x.colour}, ${x.white} white`);
   });
   return got.shown.map((x) => x.label);
 }
