@@ -78,6 +78,16 @@ pub struct JointRow {
     pub margin: Option<f64>,
     /// Peak over rated.
     pub utilisation: Option<f64>,
+    /// Largest `|qd|`, rad/s or m/s.
+    pub peak_speed: f64,
+    /// When it happened, s.
+    pub peak_speed_time_s: f64,
+    /// The joint's speed limit, if the model has one.
+    pub speed_limit: Option<f64>,
+    /// Peak speed over the limit.
+    pub speed_utilisation: Option<f64>,
+    /// `rad/s` or `m/s`.
+    pub speed_unit: String,
 }
 
 /// One broken limit.
@@ -308,6 +318,7 @@ pub fn summary_table(scenario: &Scenario, summary: &Summary) -> SummaryTable {
     let stats: &JointStats = &summary.torque;
     let (mean, rms, peak) = (stats.mean(), stats.rms(), stats.peak());
     let (margin, usage) = (summary.torque_margin(), summary.torque_utilisation());
+    let speed_usage = summary.speed_utilisation();
     let rows = joints
         .iter()
         .enumerate()
@@ -322,6 +333,11 @@ pub fn summary_table(scenario: &Scenario, summary: &Summary) -> SummaryTable {
             rated: summary.rated[i],
             margin: margin[i],
             utilisation: usage[i],
+            peak_speed: summary.speed_peaks[i].value.abs(),
+            peak_speed_time_s: summary.speed_peaks[i].at.time,
+            speed_limit: summary.speed_limits[i],
+            speed_utilisation: speed_usage[i],
+            speed_unit: j.kind.speed_unit().to_string(),
         })
         .collect();
     let mut figures = vec![(

@@ -125,6 +125,21 @@ fn an_example_report_embeds_its_scenario_and_the_inertial_part() {
     ] {
         assert!(words.contains(&topic), "{topic} in {words:?}");
     }
+    // Speed use beside torque use: the summary table's rows carry what summary.json says.
+    let summary = run.summary();
+    for (j, row) in data["summary"]["joints"]
+        .as_array()
+        .expect("rows")
+        .iter()
+        .enumerate()
+    {
+        let peak = &summary["speed_peak"][j];
+        assert_eq!(row["peak_speed"].as_f64(), peak["value"].as_f64().map(f64::abs));
+        assert_eq!(row["peak_speed_time_s"], peak["time_s"]);
+        assert_eq!(row["speed_limit"], summary["speed_limit"][j]);
+        assert_eq!(row["speed_utilisation"], summary["speed_utilisation"][j]);
+        assert_eq!(row["speed_unit"].as_str(), Some("rad/s"));
+    }
 }
 
 #[test]
