@@ -111,6 +111,7 @@ fn torques(dir: &std::path::Path) -> Result<()> {
         units: &units,
         rated: &rated,
         segment_boundaries: &boundaries,
+        stroke_starts: &[],
     };
     let start = Instant::now();
     write_torques(&dir.join("torques.svg"), &dir.join("torques.png"), &plot)?;
@@ -197,6 +198,7 @@ fn big(dir: &std::path::Path) -> Result<()> {
         units: &["N m", "N"],
         rated: &[Some(5.0), Some(300.0)],
         segment_boundaries: &[250.0, 500.0, 750.0],
+        stroke_starts: &[],
     };
     let start = Instant::now();
     write_torques(&dir.join("torques_big.svg"), &dir.join("torques_big.png"), &plot)?;

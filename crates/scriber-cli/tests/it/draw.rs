@@ -57,8 +57,10 @@ fn draw_prints_one_summary_line_per_joint_matching_summary_json() {
     let run = report_run();
     let stdout = stdout_of(&run.output);
     let summary = run.summary();
+    // The torque table's rows (the speed table's end in rad/s).
     let rows: Vec<Vec<&str>> = stdout
         .lines()
+        .filter(|l| l.ends_with("N m"))
         .map(|l| l.split_whitespace().collect::<Vec<_>>())
         .filter(|f| f.len() > 5 && f[0].parse::<usize>().is_ok() && f[1].parse::<f64>().is_ok())
         .collect();
