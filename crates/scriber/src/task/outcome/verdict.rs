@@ -152,9 +152,10 @@ impl LimitingJoint {
 }
 
 /// The joint with the largest peak speed as a share of its speed limit. Joint speeds scale
-/// with the timing: the same path timed `1 / share` times faster (every speed,
-/// acceleration and duration scaled alike) brings this joint to its limit and keeps the
-/// others within theirs.
+/// with the timing: the same path timed `k = 1 / share` times faster (speeds times `k`,
+/// accelerations times `k^2`, durations over `k`, as many samples) visits the same joint
+/// positions with every joint speed `k` times larger, which brings this joint to its limit
+/// and keeps the others within theirs (exactly for the open-loop solvers).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LimitingSpeed {
     /// 1-based joint.
