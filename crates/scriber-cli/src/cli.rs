@@ -83,6 +83,11 @@ pub struct DrawArgs {
     /// Output folder for trajectory.csv, summary.json, the plots and report.html.
     #[arg(long, default_value = "scriber-out")]
     pub out: PathBuf,
+    /// Set a scenario key, as the file would (repeatable; later ones win): a dotted path
+    /// with 0-based indices and a TOML value, e.g. `contact.force=20`, `wall.point[0]=0.55`,
+    /// `wall.point=[0.5,0,0.4]`, `robot=ur10e` (a bare word is a string).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
     /// Exit with status 1 when a joint limit, a speed limit, a rated torque, tracking,
     /// reachability or the wall (a link through it) is violated.
     #[arg(long)]

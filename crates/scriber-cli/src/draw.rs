@@ -13,7 +13,7 @@ use crate::output::recorder::RunRecorder;
 use crate::output::run::DrawRun;
 use crate::output::{self, names, terminal, write_atomic, write_atomic_with};
 use anyhow::{Context, Result};
-use scriber::task::scenario::Scenario;
+use scriber::task::scenario::{Override, Scenario};
 use scriber::task::simulate::{simulate, Sample};
 use scriber::task::summary::Summary;
 use std::io::Write;
@@ -52,10 +52,32 @@ struct DrawConfig {
 
 impl DrawConfig {
     fn from_args(args: &DrawArgs) -> Result<DrawConfig> {
-        let scenario = match &args.scenario {
-            Some(path) => Scenario::load(path)?,
-            None => Scenario::report(),
-        };
+        let overrides = args
+            .set
+            .iter()
+            .map(|o| Override::parse(o))
+            .collect::<scriber::error::Result<Vec<_>>>()?;
+        let mut scenario =
+            match &args.scenario {
+                Some(path) => Scenario::load_with(path, &overrides)?,
+                None if overrides.is_empty() => Scenario::report(),
+                None => return Err(scriber::error::Error::InvalidScenario {
+                    field: overrides[0].describe(),
+                    problem:
+                        "--set edits a scenario file: give one (the built-in default is examples/report.toml)"
+                            .into(),
+                }
+                .into()),
+            };
+        if !overrides.is_empty() {
+            let set: Vec<String> = overrides
+                .iter()
+                .map(|o| format!("{}={}", o.key, o.value))
+                .collect();
+            scenario
+                .notes
+                .push(format!("set from the command line: {}", set.join(", ")));
+        }
         let terminal = if args.json {
             Terminal::Json
         } else if args.quiet {

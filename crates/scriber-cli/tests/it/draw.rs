@@ -325,3 +325,54 @@ fn quiet_prints_nothing_on_stdout_and_warnings_on_stderr() {
         "{stderr}"
     );
 }
+
+/// `draw SCENARIO --set KEY=VALUE` writes what `draw` of the file edited by hand writes: the
+/// same summary.json (but for the compute time and the note naming the overrides) and the
+/// same trajectory.csv; without a scenario file `--set` is refused, exit status 2.
+#[test]
+fn draw_with_set_equals_draw_of_the_edited_file() {
+    let dir = crate::common::temp_dir();
+    let original = std::fs::read_to_string(crate::common::fixture("tiny.toml")).unwrap();
+    let edited = original.replace("force = 5.0", "force = 7.5");
+    assert_ne!(edited, original, "the fixture presses with 5.0 N");
+    let path = dir.path().join("edited.toml");
+    std::fs::write(&path, &edited).unwrap();
+    let fixture = crate::common::path_arg(&crate::common::fixture("tiny.toml"));
+    let set = draw_run(&[
+        fixture.as_str(),
+        "--set",
+        "contact.force=7.5",
+        "--no-plots",
+        "--no-report",
+    ]);
+    let by_hand = draw_run(&[
+        crate::common::path_arg(&path).as_str(),
+        "--no-plots",
+        "--no-report",
+    ]);
+    assert_success(&set.output);
+    assert_success(&by_hand.output);
+    assert_eq!(set.text("trajectory.csv"), by_hand.text("trajectory.csv"));
+    let strip = |run: &crate::common::DrawRun| {
+        let mut summary = run.summary();
+        summary.remove("compute_seconds");
+        let notes = summary.remove("notes").unwrap();
+        (summary, notes)
+    };
+    let ((a, notes), (b, file_notes)) = (strip(&set), strip(&by_hand));
+    assert_eq!(a, b);
+    let notes: Vec<&str> = notes
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    assert!(
+        notes.contains(&"set from the command line: contact.force=7.5"),
+        "{notes:?}"
+    );
+    assert_eq!(notes.len(), file_notes.as_array().unwrap().len() + 1);
+
+    let refused = crate::common::run(crate::common::scriber().args(["draw", "--set", "contact.force=2"]));
+    crate::common::assert_input_error(&refused, &["--set contact.force=2", "scenario file"]);
+}

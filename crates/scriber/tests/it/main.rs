@@ -13,6 +13,7 @@ mod errors;
 mod limits;
 mod model;
 mod outcome;
+mod overrides;
 mod properties;
 mod readers;
 mod redundancy;

@@ -104,12 +104,14 @@ use std::path::Path as FsPath;
 mod check;
 mod drawing;
 mod file;
+mod overrides;
 mod robot;
 mod solver;
 mod start;
 mod timing;
 
 use file::ScenarioFile;
+pub use overrides::Override;
 
 /// A loaded scenario: the task and a name for it.
 #[derive(Debug, Clone)]
@@ -173,6 +175,49 @@ impl Scenario {
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
         Scenario::from_str(&text, &name, base, &default_name)
+    }
+
+    /// [`Scenario::load`] with `overrides` applied to the file's keys (`--set KEY=VALUE`; see
+    /// [`Override`]).
+    ///
+    /// # Errors
+    /// As [`Scenario::load`]; an error about an overridden key names its override.
+    pub fn load_with(path: &FsPath, overrides: &[Override]) -> Result<Scenario> {
+        let name = path.display().to_string();
+        let text = crate::io::read_text_file(path, "scenario", crate::io::MAX_SCENARIO_BYTES)?;
+        let base = path.parent().unwrap_or(FsPath::new("."));
+        let default_name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Scenario::from_str_with(&text, &name, base, &default_name, overrides)
+    }
+
+    /// [`Scenario::from_str`] with `overrides` applied to the text's keys.
+    ///
+    /// # Errors
+    /// As [`Scenario::from_str`]; an error about an overridden key names its override, as
+    /// does an override whose key does not fit the file (an index past an array's end).
+    pub fn from_str_with(
+        text: &str,
+        source_name: &str,
+        base: &FsPath,
+        default_name: &str,
+        overrides: &[Override],
+    ) -> Result<Scenario> {
+        if overrides.is_empty() {
+            return Scenario::from_str(text, source_name, base, default_name);
+        }
+        let edited = match overrides::apply(text, overrides) {
+            Ok(edited) => edited,
+            // Not TOML: the file's own syntax error says where.
+            Err(e) if text.parse::<toml_edit::DocumentMut>().is_err() => {
+                return Scenario::from_str(text, source_name, base, default_name).and(Err(e))
+            }
+            Err(e) => return Err(placed_in_file(e, text, source_name)),
+        };
+        Scenario::from_str(&edited, source_name, base, default_name)
+            .map_err(|e| overrides::placed(e, text, overrides))
     }
 
     /// Parses a scenario's text; `source_name` prefixes errors, `base` resolves robot files.

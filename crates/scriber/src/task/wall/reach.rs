@@ -327,7 +327,9 @@ mod tests {
         let expected = (0.5f64.powi(2) + 1.0).sqrt() - 0.7365;
         assert!((out.beyond - expected).abs() < 1e-12, "{}", out.beyond);
         assert!((out.point[0].abs() - 1.0).abs() < 1e-12 && out.point[1].abs() < 1e-12);
-        let message = check_reach(&model, &wall, &path, WallPlacement::Given).unwrap_err().to_string();
+        let message = check_reach(&model, &wall, &path, WallPlacement::Given)
+            .unwrap_err()
+            .to_string();
         assert!(
             message.contains("stroke 1") && message.contains("segment 1") && message.contains("381.5 mm"),
             "{message}"
