@@ -142,3 +142,64 @@ fn override_values_are_typed_as_the_file_types_them() {
     assert_eq!(s.task.contact.force, 12.0);
     assert_eq!(s.name, "2026");
 }
+
+/// The placement keys move the whiteboard example's wall (point (-0.55, -0.13, 0.45), normal
+/// +x towards the arm, up +z, so its horizontal axis `up x normal` is +y) as worked out by
+/// hand: `distance` along the normal (positive: closer to the arm), `yaw_deg` about base z
+/// (90 deg turns the normal to +y), `tilt_deg` leaning the top back, away from the arm (30
+/// deg: normal (cos 30, 0, sin 30), up (-sin 30, 0, cos 30)); together, tilt then yaw then
+/// distance along the turned normal (yaw 20 deg turns (x, y) by 20 deg). Without `wall.point` they are refused.
+#[test]
+fn placement_keys_move_the_wall_about_its_point() {
+    let original = text("whiteboard-ur5e.toml");
+    let wall = |sets: &[&str]| load(&original, sets).unwrap().task.wall;
+    let close = |a: nalgebra::Vector3<f64>, b: [f64; 3], what: &str| {
+        assert!(
+            (a - nalgebra::Vector3::from(b)).norm() < 1e-12,
+            "{what}: {a:?} vs {b:?}"
+        );
+    };
+    let w = wall(&["wall.distance=0.05"]);
+    close(w.point, [-0.50, -0.13, 0.45], "distance: point");
+    close(w.normal, [1.0, 0.0, 0.0], "distance: normal");
+    let w = wall(&["wall.yaw_deg=90"]);
+    close(w.point, [-0.55, -0.13, 0.45], "yaw: point");
+    close(w.normal, [0.0, 1.0, 0.0], "yaw: normal");
+    close(w.up, [0.0, 0.0, 1.0], "yaw: up");
+    let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+    let w = wall(&["wall.tilt_deg=30"]);
+    close(w.normal, [c, 0.0, s], "tilt: normal");
+    close(w.up, [-s, 0.0, c], "tilt: up");
+    close(w.right, [0.0, 1.0, 0.0], "tilt: right");
+    // Tilt 30, yaw 20 (turning x towards y), then 0.1 m along the turned normal.
+    let (cy, sy) = (20f64.to_radians().cos(), 20f64.to_radians().sin());
+    let w = wall(&["wall.tilt_deg=30", "wall.yaw_deg=20", "wall.distance=0.1"]);
+    close(w.normal, [c * cy, c * sy, s], "all: normal");
+    close(w.up, [-s * cy, -s * sy, c], "all: up");
+    close(
+        w.point,
+        [-0.55 + 0.1 * c * cy, -0.13 + 0.1 * c * sy, 0.45 + 0.1 * s],
+        "all: point",
+    );
+    // The same as giving the tilted wall's normal and up in the file.
+    let by_hand = original.replace(
+        "normal = [1.0, 0.0, 0.0]",
+        &format!("normal = [{c:?}, 0.0, {s:?}]\nup = [{:?}, 0.0, {c:?}]", -s),
+    );
+    let by_hand = by_hand.replacen("up = [0.0, 0.0, 1.0]", "", 1);
+    let tilted = load(&by_hand, &[]).unwrap().task.wall;
+    let set = wall(&["wall.tilt_deg=30"]);
+    assert!((tilted.normal - set.normal).norm() < 1e-15 && (tilted.up - set.up).norm() < 1e-15);
+
+    let report = text("report.toml");
+    let message = error(&report, &["wall.yaw_deg=5"]);
+    assert!(
+        message.contains("wall.yaw_deg: moves the wall about wall.point: give wall.point"),
+        "{message}"
+    );
+    let message = error(&original, &["wall.tilt_deg=400"]);
+    assert!(
+        message.contains("wall.tilt_deg: must be a finite number from -360 to 360 deg"),
+        "{message}"
+    );
+}

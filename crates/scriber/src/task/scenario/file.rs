@@ -40,7 +40,7 @@ pub(super) struct StartFile {
     pub(super) guess_deg: Option<Vec<f64>>,
 }
 
-#[derive(Debug, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct WallFile {
     #[serde(default, deserialize_with = "limits::exact::exact_option")]
@@ -50,6 +50,12 @@ pub(super) struct WallFile {
     #[serde(default, deserialize_with = "limits::exact::exact_option")]
     pub(super) up: Option<[f64; 3]>,
     pub(super) link_radii: Option<Vec<f64>>,
+    /// Moves the wall along its normal, m (see `start::placed_wall`).
+    pub(super) distance: Option<f64>,
+    /// Turns the wall about the vertical through `point`, deg.
+    pub(super) yaw_deg: Option<f64>,
+    /// Leans the wall's top back about its horizontal axis through `point`, deg.
+    pub(super) tilt_deg: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]

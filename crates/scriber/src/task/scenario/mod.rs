@@ -29,6 +29,9 @@
 //! # link_radii = [0.06, 0.05, 0.04, 0.04, 0.04, 0.04]   # m, one a joint: the links'
 //! #                                  # capsules for the wall clearance check (default: the
 //! #                                  # robot file's link_radii, else 0.04 m each)
+//! # tilt_deg = 0.0                   # placement about `point` (needs it): lean the top
+//! # yaw_deg = 0.0                    # back by tilt_deg, turn about base z by yaw_deg,
+//! # distance = 0.0                   # then move along the normal (+: towards the arm), m
 //!
 //! [drawing]
 //! origin = [0.0, 0.0]                # m, wall coordinates of the drawing's origin

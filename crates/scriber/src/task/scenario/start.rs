@@ -25,6 +25,7 @@ pub(super) fn start_and_wall(
     notes: &mut Vec<String>,
 ) -> Result<(Vec<f64>, Wall, PenStart)> {
     let first_point = strokes[0][0].start();
+    let wall = &placed_wall(wall)?;
     if let Some(point) = wall.point {
         for x in point {
             in_range(
@@ -272,4 +273,64 @@ pub(super) fn pen_start_on_wall(
         at[0], at[1]
     ));
     Ok(PenStart::At(at))
+}
+
+/// The wall of the file with its placement keys applied, about `wall.point`: `tilt_deg` leans
+/// the top back, away from the arm, about the wall's horizontal axis (`up x normal`);
+/// `yaw_deg` turns it about the base's vertical (z), counter-clockwise seen from above; then
+/// `distance` moves it along its (turned) normal, which points out of the wall towards the
+/// arm: a positive distance brings the wall closer. Tilt and yaw commute taken this way.
+pub(super) fn placed_wall(wall: &WallFile) -> Result<WallFile> {
+    if wall.distance.is_none() && wall.yaw_deg.is_none() && wall.tilt_deg.is_none() {
+        return Ok(wall.clone());
+    }
+    let key = if wall.distance.is_some() {
+        "wall.distance"
+    } else if wall.yaw_deg.is_some() {
+        "wall.yaw_deg"
+    } else {
+        "wall.tilt_deg"
+    };
+    let point = wall.point.ok_or_else(|| {
+        invalid(
+            key,
+            "moves the wall about wall.point: give wall.point (the wall's origin, base frame, m)",
+        )
+    })?;
+    let distance = match wall.distance {
+        Some(d) => in_range(
+            "wall.distance",
+            d,
+            -limits::MAX_COORDINATE_M,
+            limits::MAX_COORDINATE_M,
+            " m",
+        )?,
+        None => 0.0,
+    };
+    let angle = |field: &str, value: Option<f64>| -> Result<f64> {
+        value.map_or(Ok(0.0), |v| {
+            in_range(field, v, -360.0, 360.0, " deg").map(f64::to_radians)
+        })
+    };
+    let (yaw, tilt) = (
+        angle("wall.yaw_deg", wall.yaw_deg)?,
+        angle("wall.tilt_deg", wall.tilt_deg)?,
+    );
+    // The wall as given, to find its horizontal axis (Wall::new checks normal and up).
+    let normal = Vec3::from(wall.normal.unwrap_or([1.0, 0.0, 0.0]));
+    let up = Vec3::from(wall.up.unwrap_or([0.0, 0.0, 1.0]));
+    let given = Wall::new(Vec3::from(point), normal, up).map_err(|e| e.within("wall"))?;
+    let lean = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(given.right), -tilt);
+    let turn = nalgebra::Rotation3::from_axis_angle(&Vec3::z_axis(), yaw);
+    let (normal, up) = (turn * lean * given.normal, turn * lean * given.up);
+    let point = Vec3::from(point) + normal * distance;
+    Ok(WallFile {
+        point: Some(point.into()),
+        normal: Some(normal.into()),
+        up: Some(up.into()),
+        link_radii: wall.link_radii.clone(),
+        distance: None,
+        yaw_deg: None,
+        tilt_deg: None,
+    })
 }
