@@ -24,6 +24,53 @@ pub enum Command {
     Eval(EvalArgs),
     /// Simulate a drawing task: the built-in report scenario, or a scenario file.
     Draw(DrawArgs),
+    /// Find where to put the board: the placement with the most force headroom (or the
+    /// smallest share of a rating) with every limit met.
+    Place(PlaceArgs),
+}
+
+/// What `scriber place` optimises.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlaceObjective {
+    /// The largest pressing force within every rating.
+    Headroom,
+    /// The smallest largest share of any joint's rating.
+    Share,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct PlaceArgs {
+    /// Scenario file (TOML), with a `wall.point`.
+    pub scenario: PathBuf,
+    /// A key to search and its range, `KEY=LOW:HIGH` (repeatable). Default: wall.distance
+    /// -0.1:0.1 m, wall.point[1] and wall.point[2] within 0.1 m of the file's, wall.yaw_deg
+    /// and wall.tilt_deg -15:15.
+    #[arg(long, value_name = "KEY=LOW:HIGH")]
+    pub search: Vec<String>,
+    /// What to optimise.
+    #[arg(long, value_enum, default_value = "headroom")]
+    pub objective: PlaceObjective,
+    /// Grid points a key of the coarse search (the local search starts from its best cells).
+    #[arg(long, default_value_t = 3)]
+    pub grid: usize,
+    /// Best grid cells the local search (Nelder-Mead) starts from.
+    #[arg(long, default_value_t = 3)]
+    pub starts: usize,
+    /// Nelder-Mead iterations from each start.
+    #[arg(long, default_value_t = 40)]
+    pub iterations: u64,
+    /// Set a scenario key for every placement, as `draw --set` does (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Worker threads (default: one a core).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output folder for best.toml and candidates.csv.
+    #[arg(long, default_value = "scriber-place")]
+    pub out: PathBuf,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Subcommand)]

@@ -8,6 +8,7 @@ mod cli;
 mod draw;
 mod eval;
 mod output;
+mod place;
 mod robot;
 
 use clap::Parser;
@@ -21,6 +22,7 @@ fn main() -> ExitCode {
         cli::Command::Robot { action } => robot::run(action),
         cli::Command::Eval(eval_args) => eval::run(&eval_args),
         cli::Command::Draw(draw_args) => draw::run(&draw_args),
+        cli::Command::Place(place_args) => place::run(&place_args),
     };
     match result {
         Ok(code) => code,

@@ -53,6 +53,8 @@ pub fn shown(path: &Path) -> PathBuf {
 /// The output folder of a run being written, staged beside it until [`OutputSet::commit`];
 /// dropped uncommitted, the staging folder is removed and the output folder stays as it was.
 pub struct OutputSet {
+    /// The file names this command writes: the others in the folder are the user's.
+    outputs: &'static [&'static str],
     /// The output folder as the user named it (for messages).
     named: PathBuf,
     /// The output folder, absolute and with symbolic links resolved.
@@ -65,6 +67,11 @@ impl OutputSet {
     /// Checks that `out` can be replaced as a whole, removes staging folders that killed runs
     /// left beside it (saying so on stderr unless `quiet`), and creates this run's.
     pub fn begin(out: &Path, quiet: bool) -> Result<Self> {
+        Self::begin_for(out, quiet, &super::names::ALL)
+    }
+
+    /// [`OutputSet::begin`] for a command whose outputs are the files named `outputs`.
+    pub fn begin_for(out: &Path, quiet: bool, outputs: &'static [&'static str]) -> Result<Self> {
         let target = resolve(out)?;
         let parent = target.parent().expect("resolve gives a path with a parent");
         let name = target.file_name().expect("resolve gives a path with a name");
@@ -91,6 +98,7 @@ impl OutputSet {
         }
         *active() = Some((staging.clone(), target.clone()));
         Ok(OutputSet {
+            outputs,
             named: out.to_path_buf(),
             target,
             staging,
@@ -109,7 +117,7 @@ impl OutputSet {
         let mut guard = active();
         let shown = self.named.display().to_string();
         if self.target.is_dir() {
-            carry_user_files(&self.target, &self.staging)
+            carry_user_files(&self.target, &self.staging, self.outputs)
                 .with_context(|| format!("cannot carry your own files in {shown} over to the new outputs"))?;
             let old = swap(&self.staging, &self.target, &shown, cfg!(target_os = "linux"))?;
             self.done = true;
@@ -276,12 +284,12 @@ fn process_alive(pid: u32) -> bool {
 
 /// Recreates in `staging` every entry of `target` that is not a scriber output: files as hard
 /// links, folders as folders. Outputs written again keep their old permissions.
-fn carry_user_files(target: &Path, staging: &Path) -> std::io::Result<()> {
+fn carry_user_files(target: &Path, staging: &Path, outputs: &[&str]) -> std::io::Result<()> {
     for entry in std::fs::read_dir(target)? {
         let entry = entry?;
         let name = entry.file_name();
         let text = name.to_string_lossy();
-        if super::names::ALL.contains(&text.as_ref()) {
+        if outputs.contains(&text.as_ref()) {
             // A replaced output keeps the permissions the user gave it.
             let new = staging.join(&name);
             if new.is_file() {
@@ -464,7 +472,7 @@ mod tests {
         );
         folder_with(&target, "sketches", &[("idea.txt", "a circle")]);
         let staging = folder_with(dir.path(), "staging", &[("summary.json", "new")]);
-        carry_user_files(&target, &staging).unwrap();
+        carry_user_files(&target, &staging, &super::super::names::ALL).unwrap();
         assert_eq!(names(&staging), ["notes.txt", "sketches", "summary.json"]);
         assert_eq!(
             std::fs::read_to_string(staging.join("sketches/idea.txt")).unwrap(),

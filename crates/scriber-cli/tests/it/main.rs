@@ -13,6 +13,7 @@ mod errors_doc;
 mod eval;
 mod faults;
 mod outputs;
+mod place;
 mod robot;
 mod urdf;
 mod verdict;

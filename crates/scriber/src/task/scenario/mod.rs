@@ -196,6 +196,16 @@ impl Scenario {
         Scenario::from_str_with(&text, &name, base, &default_name, overrides)
     }
 
+    /// The scenario file's `text` with `overrides` written into it (everything else as
+    /// written): a file that runs as `text` with the overrides does.
+    ///
+    /// # Errors
+    /// [`Error::InvalidScenario`] when the text is not TOML or an override's key does not fit
+    /// it (an index past an array's end).
+    pub fn overridden_text(text: &str, overrides: &[Override]) -> Result<String> {
+        overrides::apply(text, overrides)
+    }
+
     /// [`Scenario::from_str`] with `overrides` applied to the text's keys.
     ///
     /// # Errors

@@ -124,7 +124,13 @@ fn set_in_table(
         return Err(format!("`{}` is a table, not an array", path_text(steps, at)));
     };
     if at + 1 == steps.len() {
-        let value = as_file_types(table.get(key).and_then(Item::as_value), value);
+        let old = table.get(key).and_then(Item::as_value);
+        let decor = old.map(|v| v.decor().clone());
+        let mut value = as_file_types(old, value);
+        // The file's spacing and end-of-line comment stay.
+        if let Some(decor) = decor {
+            *value.decor_mut() = decor;
+        }
         table.insert(key, Item::Value(value));
         return Ok(());
     }
