@@ -482,6 +482,49 @@ mod tests {
         }
     }
 
+    /// A run into an existing folder leaves the folder with the permissions the user gave it
+    /// (not the staging folder's 0777 less the umask), a user's sub-folder with its own, a
+    /// replaced output with its own, and nothing of the previous set or the staging folder.
+    #[cfg(unix)]
+    #[test]
+    fn the_new_set_keeps_the_folders_and_files_permissions() {
+        use std::os::unix::fs::PermissionsExt;
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        let set_mode =
+            |p: &Path, m: u32| std::fs::set_permissions(p, std::fs::Permissions::from_mode(m)).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let out = folder_with(
+            dir.path(),
+            "out",
+            &[
+                ("summary.json", "old"),
+                ("shape.png", "old"),
+                ("notes.txt", "mine"),
+            ],
+        );
+        let sketches = folder_with(&out, "sketches", &[("idea.txt", "a circle")]);
+        set_mode(&sketches, 0o700);
+        set_mode(&out.join("summary.json"), 0o600);
+        set_mode(&out, 0o750);
+        // Distinct from what a new folder gets under any umask that leaves the owner rwx.
+        let fresh = folder_with(dir.path(), "fresh", &[]);
+        assert_ne!(mode(&fresh), 0o750);
+
+        let set = OutputSet::begin(&out, true).unwrap();
+        std::fs::write(set.dir().join("summary.json"), "new").unwrap();
+        set_mode(&set.dir().join("summary.json"), 0o644);
+        let staging = set.dir().to_path_buf();
+        set.commit().unwrap();
+
+        assert_eq!(mode(&out), 0o750, "the output folder keeps its permissions");
+        assert_eq!(mode(&out.join("sketches")), 0o700);
+        assert_eq!(mode(&out.join("summary.json")), 0o600);
+        assert_eq!(std::fs::read_to_string(out.join("summary.json")).unwrap(), "new");
+        assert_eq!(names(&out), ["notes.txt", "sketches", "summary.json"]);
+        assert!(!staging.exists());
+        assert_eq!(names(dir.path()), ["fresh", "out"]);
+    }
+
     #[test]
     fn leftovers_of_dead_processes_are_removed_and_live_ones_kept() {
         let dir = tempfile::tempdir().unwrap();

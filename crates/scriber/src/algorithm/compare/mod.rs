@@ -319,6 +319,54 @@ mod tests {
         assert!(c.hints.is_empty(), "{:?}", c.hints);
     }
 
+    /// B is A with its base moved by `X` (and gravity turned with it): mapped through the
+    /// fitted `T_base = X^-1`, every body's mass, centre of mass and inertia and the gravity
+    /// are A's. The base is not the identity, so composing `T_base` after a body's frame
+    /// instead of before it moves the centres (by the base's 0.3 m offset and turn).
+    #[test]
+    fn inertials_of_a_moved_base_map_onto_the_original() {
+        let ur3 = catalog::load("ur3").unwrap();
+        let x = Transform::from_xyz_rpy([0.3, -0.1, 0.05], [0.2, -2.5, 3.0]);
+        let (joints, bodies, tcp) = (
+            ur3.joints().to_vec(),
+            ur3.bodies().to_vec(),
+            *ur3.joint_from_tcp(),
+        );
+        let mut joints = joints;
+        joints[0].parent_from_joint = x.compose(&joints[0].parent_from_joint);
+        let gravity = x.rotation * ur3.gravity();
+        let moved = Model::new("moved", joints, bodies, tcp, gravity).unwrap();
+        let c = compare(&ur3, &moved, &options()).unwrap();
+        assert!(close(&transform_of(&c.alignment.base), &x.inverse(), 1e-9));
+        let i = &c.inertials;
+        // The fitted base is X^-1 to 1e-9 (the fit's tolerance), lengths under a metre.
+        for body in &i.bodies {
+            assert_eq!(body.mass_a_kg, body.mass_b_kg);
+            assert!(
+                body.com_distance_m < 1e-8,
+                "body {}: {}",
+                body.body,
+                body.com_distance_m
+            );
+            assert!(
+                body.inertia_difference_kg_m2 < 1e-8,
+                "body {}: {}",
+                body.body,
+                body.inertia_difference_kg_m2
+            );
+        }
+        // A's own numbers are the bodies at q = 0 in A's base, recomputed here.
+        let mut data = Data::new(&ur3);
+        forward_kinematics(&ur3, &mut data, &[0.0; 6]);
+        for (k, body) in i.bodies.iter().enumerate() {
+            let com = data.base_from_joint[k].transform_point(&ur3.bodies()[k].com);
+            assert!((Vec3::from(body.com_a_m) - com).norm() < 1e-15, "body {}", k + 1);
+        }
+        for (a, b) in i.gravity_a.iter().zip(&i.gravity_b) {
+            assert!((a - b).abs() < 1e-8, "{:?} vs {:?}", i.gravity_a, i.gravity_b);
+        }
+    }
+
     #[test]
     fn a_joint_offset_is_found() {
         let ur3 = catalog::load("ur3").unwrap();

@@ -615,6 +615,59 @@ mod tests {
         best
     }
 
+    /// 2-opt alone, run until it finds nothing (no Or-opt to find the same moves), leaves no
+    /// reversal of a run of free positions that shortens the order, each reversal evaluated
+    /// from scratch: the every-pair sweep for every start, and the candidate sweep (with
+    /// 7 strokes every other end is a candidate) from the file's order.
+    #[test]
+    fn two_opt_alone_leaves_no_shortening_reversal() {
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let n = 7;
+        for _ in 0..40 {
+            let ends: Vec<[Point2; 2]> = (0..n).map(|_| [[next(), next()], [next(), next()]]).collect();
+            let neighbours = neighbours(&ends, NEIGHBOURS);
+            for start in [PenStart::FirstStroke, PenStart::Free, PenStart::At([0.5, 0.5])] {
+                for every_pair in [true, false] {
+                    let file: Vec<_> = (0..n).map(|k| (k, false)).collect();
+                    let mut tour = Tour::new(&ends, file, start);
+                    for _ in 0..1000 {
+                        let improved = if every_pair {
+                            tour.two_opt_every_pair()
+                        } else {
+                            tour.two_opt(&neighbours)
+                        };
+                        if !improved {
+                            break;
+                        }
+                    }
+                    let order = tour.order.clone();
+                    assert!(is_permutation(&order, n));
+                    assert!(start != PenStart::FirstStroke || order[0] == (0, false));
+                    let found = pen_up_travel(&ends, &order, start);
+                    let fixed = usize::from(start == PenStart::FirstStroke);
+                    for i in fixed..n {
+                        for j in i..n {
+                            let mut other = order.clone();
+                            other[i..=j].reverse();
+                            other[i..=j].iter_mut().for_each(|s| s.1 = !s.1);
+                            let shorter = pen_up_travel(&ends, &other, start);
+                            assert!(
+                                shorter >= found - 1e-12,
+                                "{start:?}, every pair {every_pair}: reversing {i}..={j} gives {shorter} < {found}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
     /// From a given pen position the first stroke is free: the pen goes to the nearest end.
     #[test]
     fn a_pen_start_picks_the_nearest_stroke_first() {

@@ -265,6 +265,41 @@ fn axes_that_are_not_z_give_the_same_robot_as_z_axes() {
     assert_eq!(model.joints()[0].max_velocity, Some(1.0));
 }
 
+/// Every principal direction written exactly (`-1 0 0`, `0 1 0`, ...: the loader's table of
+/// principal turns, not the general rotation) gives the same robot as the z-axis arm: each
+/// link frame turned by an exact quarter or half turn whose third row is the axis wanted.
+#[test]
+fn every_exact_principal_axis_gives_the_same_robot_as_z_axes() {
+    let tip = xyz_rpy([0.02, -0.01, 0.08], [0.1, 0.2, 0.3]);
+    let arm = z_arm();
+    let reference = load(&chain_urdf(&arm, &tip), Some("tip"));
+    // `turn^T z` is the turn's third row: the axis in the turned link frame.
+    let minus_x = Mat3::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0);
+    let plus_x = Mat3::new(0.0, 0.0, -1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0);
+    let plus_y = Mat3::new(1.0, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0, 1.0, 0.0);
+    let minus_y = Mat3::new(1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, -1.0, 0.0);
+    let minus_z = Mat3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, -1.0);
+    for turns in [
+        [minus_x, plus_y, plus_x, minus_y],
+        [plus_y, minus_x, minus_z, plus_x],
+        [minus_y, minus_z, plus_y, minus_x],
+    ] {
+        for t in &turns {
+            assert_eq!(t.determinant(), 1.0);
+            assert_eq!(t * t.transpose(), Mat3::identity());
+        }
+        let turned = turned_arm(&arm, &turns);
+        for (s, t) in turned.iter().zip(&turns) {
+            let row = t.row(2);
+            assert_eq!(s.axis, [row[0], row[1], row[2]], "an exact principal axis");
+        }
+        let tip_turned = rotation(turns[3]).inverse().compose(&tip);
+        let model = load(&chain_urdf(&turned, &tip_turned), Some("tip"));
+        // The origins' rpy text of the quarter turns rounds at 1e-16.
+        assert_same_robot(&reference, &model, 1e-12);
+    }
+}
+
 #[test]
 fn a_non_unit_axis_is_normalised() {
     let tip = Transform::identity();
