@@ -8,18 +8,20 @@
 #   scripts/mutants.sh summary verdict    # chosen modules
 #   MUTANTS_ARGS="--re force_headroom" scripts/mutants.sh summary   # narrower still
 #
-# Modules (name: file; tests run; mutants; minutes on two shared cores, debug build):
-#   summary:    task/outcome/summary.rs   lib + it, filter "outcome"     ~105  ~20
-#   verdict:    task/outcome/verdict.rs   lib + it, filter "outcome"     ~65   ~15
-#   urdf:       model/urdf.rs             lib + it, filter "urdf"        ~80   ~15
-#   compare:    algorithm/compare/mod.rs  lib, filter "compare"          ~60   ~10
-#   order:      task/drawing/order.rs     lib + it, filter "order"       ~315  ~60
-#   set:        scriber-cli output/set.rs bin + it, filter "set"         ~55   ~20
-#   clearance:  task/wall/clearance.rs    lib + it, "clearance|wall"     ~20   ~5
-#   redundancy: task/redundancy.rs        lib + it, filter "redundancy"  ~90   ~20
-#   svg:        task/drawing/svg.rs       lib + it, filter "svg"         ~90   ~20
-# A mutant is a build (5 to 15 s incremental) and its tests (up to 20 s); a caught one stops
-# at the first failing test. compare/fit.rs and report.rs (the fit's numerics, the report's
+# Modules (name: file; tests run; mutants; minutes measured on two shared cores, debug):
+#   summary:    task/outcome/summary.rs   lib + it, filter "outcome"     104  28
+#   verdict:    task/outcome/verdict.rs   lib + it, filter "outcome"      65  ~17
+#   urdf:       model/urdf.rs             lib + it, filter "urdf"         81  (~20, estimated)
+#   compare:    algorithm/compare/mod.rs  lib, filter "compare"           43  (~10, estimated)
+#   order:      task/drawing/order.rs     lib + it, filter "order"       315  (~75, estimated)
+#   set:        scriber-cli output/set.rs bin + it, filter "set"          53  (~15, estimated)
+#   clearance:  task/wall/clearance.rs    lib + it, "clearance|wall"      20  (~5, estimated)
+#   redundancy: task/redundancy.rs        lib + it, filter "redundancy"   88  (~25, estimated)
+#   svg:        task/drawing/svg.rs       lib + it, filter "svg"          90  (~25, estimated)
+# About 15 s a mutant: an incremental build (3 to 13 s) and the filtered tests (6 to 18 s).
+# Re-running a module after adding tests: MUTANTS_ARGS=--iterate skips the mutants its
+# mutants.out/ already records as caught.
+# compare/fit.rs and report.rs (the fit's numerics, the report's
 # text) are not in the list: some 200 more mutants, run them with
 # `MUTANTS_ARGS="--file crates/scriber/src/algorithm/compare/fit.rs" scripts/mutants.sh compare`.
 # The spike detector (simulate/spike.rs) is not in the list.

@@ -446,3 +446,75 @@ fn the_limiting_joint_and_its_spike_as_worked_by_hand() {
         .headline(&summary)
         .starts_with("FEASIBLE: no joint limit"));
 }
+
+/// Two episodes of one quantity holding the same time (on different joints): the first listed
+/// is named, for speed and for acceleration alike.
+#[test]
+fn of_two_episodes_of_a_quantity_the_first_listed_is_named() {
+    let model = scriber::catalog::load("ur3").unwrap();
+    let mut summary = Summary::new(&model);
+    for quantity in [SpikeQuantity::Speed, SpikeQuantity::Acceleration] {
+        summary.warnings = vec![
+            spike(quantity, 2, 1.0, 3.0, vec![]),
+            spike(quantity, 4, 1.5, 2.5, vec![]),
+        ];
+        let named = InSpike::containing(&summary, 2.0).expect("inside both");
+        assert_eq!((named.quantity, named.joint), (quantity, 2));
+    }
+}
+
+/// The verdict's words for the other cases: a wall crossing names its link, a tracking error
+/// the pen; a headroom that never binds is unbounded, none at all names the joint; a run at
+/// 0 N with rated joints says the headroom is not computed, and without ratings says nothing.
+#[test]
+fn the_verdict_names_links_the_pen_and_every_kind_of_headroom() {
+    let model = scriber::catalog::load("ur3").unwrap();
+    let mut summary = Summary::new(&model);
+    summary.force = 2.0;
+    summary.violations = vec![
+        violation(ViolationKind::WallCrossing, 4, 1.0),
+        violation(ViolationKind::Tracking, 0, 2.0),
+    ];
+    let lines = |summary: &Summary| Verdict::of(summary).lines(summary);
+    let text = lines(&summary);
+    assert!(
+        text.iter()
+            .any(|l| l.starts_with("  first link through the wall: link 4 at t = 1.000 s")),
+        "{text:?}"
+    );
+    assert!(
+        text.iter()
+            .any(|l| l.starts_with("  first path not followed: pen at t = 2.000 s")),
+        "{text:?}"
+    );
+    // Every interval unbounded: the force loads no rated joint.
+    assert!(
+        text.contains(&"  force headroom: unbounded (the pressing force loads no rated joint)".to_string())
+    );
+    // Joint 2 admits [0, 20]: it binds at 20 N and needs no pressing (a lower end of
+    // exactly 0 is no need).
+    let mut from_zero = HeadroomInterval::unbounded();
+    from_zero.add(-20.0, 2.0, 20.0, at(0.25));
+    assert_eq!((from_zero.lowest, from_zero.highest), (0.0, 20.0));
+    summary.headroom[1] = Some(from_zero);
+    let text = lines(&summary);
+    assert!(text.iter().any(|l| l.contains("up to 20.000 N")), "{text:?}");
+    assert!(!text.iter().any(|l| l.contains("needs at least")), "{text:?}");
+    // Joint 3 broken at every force.
+    let mut broken = HeadroomInterval::unbounded();
+    broken.add(30.0, 0.0, 20.0, at(0.5));
+    summary.headroom[2] = Some(broken);
+    assert!(lines(&summary)
+        .contains(&"  force headroom: none: joint 3 breaks its rating at every pressing force".to_string()));
+    // At 0 N: no headroom, said so while a joint is rated, silent once none is.
+    summary.headroom = vec![None; 6];
+    summary.force = 0.0;
+    assert!(lines(&summary)
+        .iter()
+        .any(|l| l.starts_with("  force headroom: not computed: the run presses with 0 N")));
+    summary.rated = vec![None; 6];
+    assert!(!lines(&summary).iter().any(|l| l.contains("force headroom")));
+    // Pressing without ratings: silent too.
+    summary.force = 2.0;
+    assert!(!lines(&summary).iter().any(|l| l.contains("force headroom")));
+}
