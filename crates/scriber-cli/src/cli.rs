@@ -24,6 +24,8 @@ pub enum Command {
     Eval(EvalArgs),
     /// Simulate a drawing task: the built-in report scenario, or a scenario file.
     Draw(DrawArgs),
+    /// Run a scenario over a grid of key values (`--vary`): one summary row a run, a heatmap.
+    Sweep(SweepArgs),
 }
 
 #[derive(Debug, Subcommand)]
@@ -115,6 +117,46 @@ pub struct DrawArgs {
     /// pass for this run's).
     #[arg(long, conflicts_with = "csv_every")]
     pub no_csv: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+    /// A key to vary, as `--set` names it: `KEY=START:STOP:COUNT` (COUNT evenly spaced values
+    /// from START to STOP, both included) or `KEY=v1,v2,...` (each value as `--set` types it).
+    /// Repeatable: every combination runs, the first --vary varying slowest.
+    #[arg(long = "vary", value_name = "KEY=VALUES", required = true, allow_hyphen_values = true)]
+    pub vary: Vec<String>,
+    /// Set a scenario key for every run, as `scriber draw --set` does (repeatable; a --vary of
+    /// the same key wins).
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
+    pub set: Vec<String>,
+    /// Output folder for sweep.csv, sweep.jsonl and the heatmap (replaced as a whole).
+    #[arg(long, default_value = "scriber-sweep")]
+    pub out: PathBuf,
+    /// Runs at a time (default: one a core).
+    #[arg(long, short, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub jobs: Option<u16>,
+    /// What colours the heatmap's feasible cells: the limiting joint's share of its rated
+    /// torque, or the force headroom.
+    #[arg(long, value_enum, default_value_t = HeatmapColor::Share)]
+    pub color: HeatmapColor,
+    /// Skip the heatmap.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Print nothing but warnings and errors (no progress bar).
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// What colours a sweep's heatmap.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum HeatmapColor {
+    /// The limiting joint's share of its rated torque (`limiting_share`).
+    Share,
+    /// The force headroom, N (`force_headroom_n`).
+    Headroom,
 }
 
 /// A size in GB: a finite number >= 0.

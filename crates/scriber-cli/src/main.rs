@@ -9,6 +9,7 @@ mod draw;
 mod eval;
 mod output;
 mod robot;
+mod sweep;
 
 use clap::Parser;
 use std::process::ExitCode;
@@ -21,6 +22,7 @@ fn main() -> ExitCode {
         cli::Command::Robot { action } => robot::run(action),
         cli::Command::Eval(eval_args) => eval::run(&eval_args),
         cli::Command::Draw(draw_args) => draw::run(&draw_args),
+        cli::Command::Sweep(sweep_args) => sweep::run(&sweep_args),
     };
     match result {
         Ok(code) => code,

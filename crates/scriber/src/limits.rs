@@ -44,6 +44,8 @@
 //! | joint limits (positions) | `abs` up to [`MAX_JOINT_VALUE`] | as joint values |
 //! | speed limits | up to [`MAX_JOINT_SPEED`] = 1000 rad/s (or m/s) | motors spin at most a few hundred rad/s |
 //! | rated torques | up to [`MAX_TORQUE_N_M`] = 10^7 N m (or N) | the largest arms' joints carry 10^5 N m |
+//! | runs of a `scriber sweep` (the product of its `--vary` counts) | [`MAX_SWEEP_RUNS`] = 10^6 | a million runs of the default scenario take days on a workstation |
+//! | values of one `--vary` key | [`MAX_SWEEP_VALUES`] = 10 000 | a heatmap has a few hundred pixels a side |
 //! | values echoed in messages | [`MAX_ECHO_CHARS`] = 60 characters; parser message lines [`MAX_MESSAGE_LINE_CHARS`] = 200 ([`cut_lines`]) | a pasted 200 KB value gives a short message |
 
 /// Largest number of samples of a run (the start plus one after every step, pen-up moves
@@ -121,6 +123,10 @@ pub const MAX_GRAVITY_M_S2: f64 = 100.0;
 pub const MAX_JOINT_SPEED: f64 = 1000.0;
 /// Largest rated joint torque, N m (or force, N).
 pub const MAX_TORQUE_N_M: f64 = 1e7;
+/// Most runs of one `scriber sweep`: the product of its `--vary` counts.
+pub const MAX_SWEEP_RUNS: u64 = 1_000_000;
+/// Most values one `scriber sweep --vary` key takes (its `COUNT`, or its list's length).
+pub const MAX_SWEEP_VALUES: u64 = 10_000;
 /// Longest value echoed in a message, characters.
 pub const MAX_ECHO_CHARS: usize = 60;
 

@@ -26,3 +26,15 @@ pub const ALL: [&str; 7] = [
     TORQUES_PNG,
     REPORT,
 ];
+
+/// One row a run of a sweep (`scriber sweep`).
+pub const SWEEP_CSV: &str = "sweep.csv";
+/// The sweep's rows as JSON lines, with each run's verdict lines.
+pub const SWEEP_JSONL: &str = "sweep.jsonl";
+/// The heatmap of the first two varied keys.
+pub const HEATMAP_SVG: &str = "heatmap.svg";
+/// The heatmap, as a picture.
+pub const HEATMAP_PNG: &str = "heatmap.png";
+
+/// Every name a sweep writes; anything else in its output folder is the user's.
+pub const SWEEP_ALL: [&str; 4] = [SWEEP_CSV, SWEEP_JSONL, HEATMAP_SVG, HEATMAP_PNG];

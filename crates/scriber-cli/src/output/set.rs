@@ -8,7 +8,7 @@
 //!   in: between those two renames, a window of two system calls, the output folder does not
 //!   exist (the old set is whole beside it, under the staging name).
 //! - The user's own files in the output folder (every name a draw run does not write, see
-//!   [`super::names::ALL`]) are carried into the staging folder as hard links (folders are
+//!   [`super::names::ALL`], or those `scriber sweep` writes) are carried into the staging folder as hard links (folders are
 //!   recreated with their owner and permissions, not their timestamps; their files linked)
 //!   just before the swap, so they are in the output folder before and after it. A file that
 //!   cannot be linked (on another filesystem mounted inside the output folder, say) fails
@@ -58,13 +58,22 @@ pub struct OutputSet {
     /// The output folder, absolute and with symbolic links resolved.
     target: PathBuf,
     staging: PathBuf,
+    /// The names this command writes; anything else in the output folder is the user's.
+    outputs: &'static [&'static str],
     done: bool,
 }
 
 impl OutputSet {
     /// Checks that `out` can be replaced as a whole, removes staging folders that killed runs
-    /// left beside it (saying so on stderr unless `quiet`), and creates this run's.
+    /// left beside it (saying so on stderr unless `quiet`), and creates this run's: the
+    /// outputs of a draw run ([`super::names::ALL`]).
     pub fn begin(out: &Path, quiet: bool) -> Result<Self> {
+        Self::begin_for(out, quiet, &super::names::ALL)
+    }
+
+    /// [`OutputSet::begin`] for a command that writes the files named `outputs` (everything
+    /// else in the folder is carried over as the user's).
+    pub fn begin_for(out: &Path, quiet: bool, outputs: &'static [&'static str]) -> Result<Self> {
         let target = resolve(out)?;
         let parent = target.parent().expect("resolve gives a path with a parent");
         let name = target.file_name().expect("resolve gives a path with a name");
@@ -94,6 +103,7 @@ impl OutputSet {
             named: out.to_path_buf(),
             target,
             staging,
+            outputs,
             done: false,
         })
     }
@@ -109,7 +119,7 @@ impl OutputSet {
         let mut guard = active();
         let shown = self.named.display().to_string();
         if self.target.is_dir() {
-            carry_user_files(&self.target, &self.staging)
+            carry_user_files(&self.target, &self.staging, self.outputs)
                 .with_context(|| format!("cannot carry your own files in {shown} over to the new outputs"))?;
             let old = swap(&self.staging, &self.target, &shown, cfg!(target_os = "linux"))?;
             self.done = true;
@@ -276,12 +286,12 @@ fn process_alive(pid: u32) -> bool {
 
 /// Recreates in `staging` every entry of `target` that is not a scriber output: files as hard
 /// links, folders as folders. Outputs written again keep their old permissions.
-fn carry_user_files(target: &Path, staging: &Path) -> std::io::Result<()> {
+fn carry_user_files(target: &Path, staging: &Path, outputs: &[&str]) -> std::io::Result<()> {
     for entry in std::fs::read_dir(target)? {
         let entry = entry?;
         let name = entry.file_name();
         let text = name.to_string_lossy();
-        if super::names::ALL.contains(&text.as_ref()) {
+        if outputs.contains(&text.as_ref()) {
             // A replaced output keeps the permissions the user gave it.
             let new = staging.join(&name);
             if new.is_file() {
@@ -464,7 +474,7 @@ mod tests {
         );
         folder_with(&target, "sketches", &[("idea.txt", "a circle")]);
         let staging = folder_with(dir.path(), "staging", &[("summary.json", "new")]);
-        carry_user_files(&target, &staging).unwrap();
+        carry_user_files(&target, &staging, &crate::output::names::ALL).unwrap();
         assert_eq!(names(&staging), ["notes.txt", "sketches", "summary.json"]);
         assert_eq!(
             std::fs::read_to_string(staging.join("sketches/idea.txt")).unwrap(),

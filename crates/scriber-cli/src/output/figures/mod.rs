@@ -25,7 +25,7 @@
 //!   (`mod.rs`).
 //! - `tests.rs`: tests of both figures through [`write_torques`] and [`write_shape`].
 
-mod chart;
+pub mod chart;
 mod recorder;
 mod shape;
 #[cfg(test)]

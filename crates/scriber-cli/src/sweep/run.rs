@@ -1,0 +1,581 @@
+//! The sweep's runs on a local pool of worker threads, and the writer that puts their rows in
+//! grid order.
+//!
+//! Workers take run indices in order from one counter, so the runs finish roughly in order;
+//! the writer keeps the rows that finished early in a small reorder buffer and writes each row
+//! as soon as every earlier one is written. A worker does not start a run more than
+//! [`REORDER_WINDOW`] runs ahead of the writer, so the buffer, and the memory, stay the same
+//! whatever the size of the grid (one slow run holds the others back instead).
+
+use super::heatmap::{Heatmap, MAX_HEATMAP_CELLS};
+use super::Grid;
+use crate::cli::SweepArgs;
+use crate::output::run::DrawRun;
+use crate::output::set::OutputSet;
+use crate::output::names;
+use anyhow::{Context, Result};
+use scriber::task::scenario::{Override, Scenario};
+use scriber::task::simulate::simulate;
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::{mpsc, Condvar, Mutex};
+use std::time::Instant;
+
+/// How far ahead of the writer a worker may start a run: the most rows waiting in the
+/// reorder buffer.
+pub const REORDER_WINDOW: usize = 256;
+
+/// The numbers of a run that was built and simulated (what `summary.json` says of it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Metrics {
+    pub feasible: bool,
+    /// The first violation's kind (`verdict.first_violations`' first key).
+    pub first_violation: Option<&'static str>,
+    pub limiting_joint: Option<usize>,
+    pub limiting_share: Option<f64>,
+    /// Infinite when no force would bring a joint to its rating.
+    pub force_headroom_n: Option<f64>,
+    pub headroom_joint: Option<usize>,
+    pub min_link_wall_clearance_m: Option<f64>,
+    pub max_tracking_error_m: f64,
+    pub min_manipulability: f64,
+    pub limiting_speed_share: Option<f64>,
+    pub duration_s: f64,
+}
+
+/// One run's row.
+#[derive(Debug, Clone)]
+pub struct Row {
+    /// Its place in the grid.
+    pub index: usize,
+    /// Its numbers, or why it could not be built or simulated.
+    pub outcome: std::result::Result<Metrics, String>,
+    /// The verdict's lines, as `summary.json`'s `verdict.lines`.
+    pub lines: Vec<String>,
+    pub build_seconds: f64,
+    pub simulate_seconds: f64,
+}
+
+/// What every run shares: the scenario's text, read once, the `--set` overrides and the grid.
+struct Plan {
+    text: String,
+    source_name: String,
+    base: PathBuf,
+    default_name: String,
+    set: Vec<Override>,
+    grid: Grid,
+}
+
+impl Plan {
+    /// The scenario of run `index`: the text with the `--set` overrides, then the cell's, read
+    /// as [`Scenario::load_with`] reads the file.
+    fn scenario(&self, index: usize) -> scriber::error::Result<Scenario> {
+        let mut overrides = self.set.clone();
+        overrides.extend(self.grid.overrides(index));
+        Scenario::from_str_with(
+            &self.text,
+            &self.source_name,
+            &self.base,
+            &self.default_name,
+            &overrides,
+        )
+    }
+
+    /// Builds and simulates run `index`; a failure, or a panic, is the row's error.
+    fn run_one(&self, index: usize) -> Row {
+        let started = Instant::now();
+        let mut row = Row {
+            index,
+            outcome: Err(String::new()),
+            lines: Vec::new(),
+            build_seconds: 0.0,
+            simulate_seconds: 0.0,
+        };
+        let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            let scenario = match self.scenario(index) {
+                Ok(s) => s,
+                Err(e) => {
+                    row.build_seconds = started.elapsed().as_secs_f64();
+                    return Err(error_text(&e));
+                }
+            };
+            row.build_seconds = started.elapsed().as_secs_f64();
+            let simulating = Instant::now();
+            let summary = simulate(&scenario.task, |_| ControlFlow::Continue(()));
+            row.simulate_seconds = simulating.elapsed().as_secs_f64();
+            let summary = summary.map_err(|e| error_text(&e))?;
+            let run = DrawRun::new(&scenario, summary, row.simulate_seconds);
+            row.lines = run.verdict_lines();
+            Ok(metrics(&run))
+        }));
+        row.outcome = match caught {
+            Ok(outcome) => outcome,
+            Err(panic) => {
+                let what = panic
+                    .downcast_ref::<String>()
+                    .map(String::as_str)
+                    .or_else(|| panic.downcast_ref::<&str>().copied())
+                    .unwrap_or("a panic");
+                Err(format!("internal error (a bug in scriber, please report it): {what}"))
+            }
+        };
+        row
+    }
+}
+
+/// An error and its causes on one line.
+fn error_text(e: &scriber::error::Error) -> String {
+    let text = e.to_string();
+    text.lines().map(str::trim).collect::<Vec<_>>().join(" ")
+}
+
+/// The row's numbers, as `summary.json` gives them.
+fn metrics(run: &DrawRun) -> Metrics {
+    let (v, s) = (&run.verdict, &run.summary);
+    Metrics {
+        feasible: v.feasible,
+        first_violation: v.first_violations.first().map(|x| x.kind.key()),
+        limiting_joint: v.limiting_joint.as_ref().map(|j| j.joint),
+        limiting_share: v.limiting_joint.as_ref().map(|j| j.share),
+        force_headroom_n: v.headroom.and_then(|h| h.force),
+        headroom_joint: v.headroom.map(|h| h.joint),
+        min_link_wall_clearance_m: v.link_clearance.map(|c| c.distance),
+        max_tracking_error_m: s.max_tracking_error,
+        min_manipulability: s.min_manipulability,
+        limiting_speed_share: v.limiting_speed.map(|x| x.share),
+        duration_s: s.duration,
+    }
+}
+
+/// Runs every cell of `plan` on `jobs` threads and hands the rows to `consume` in grid order.
+/// The first error of `consume` stops the runs and is returned.
+fn run_all(plan: &Plan, jobs: usize, mut consume: impl FnMut(Row) -> Result<()>) -> Result<()> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .thread_name(|i| format!("scriber-sweep-{i}"))
+        .build()
+        .context("cannot start the worker threads")?;
+    let runs = plan.grid.runs;
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    // How many rows are written, for the workers' window.
+    let written = (Mutex::new(0usize), Condvar::new());
+    let (sender, receiver) = mpsc::channel::<Row>();
+    std::thread::scope(|scope| {
+        let (next, stop, written) = (&next, &stop, &written);
+        scope.spawn(move || {
+            pool.scope(|s| {
+                for _ in 0..jobs {
+                    let sender = sender.clone();
+                    s.spawn(move |_| loop {
+                        let index = next.fetch_add(1, Ordering::Relaxed);
+                        if index >= runs {
+                            break;
+                        }
+                        {
+                            let (count, changed) = written;
+                            let mut count = count.lock().unwrap_or_else(|p| p.into_inner());
+                            while index >= *count + REORDER_WINDOW && !stop.load(Ordering::Relaxed) {
+                                count = changed.wait(count).unwrap_or_else(|p| p.into_inner());
+                            }
+                        }
+                        if stop.load(Ordering::Relaxed) || sender.send(plan.run_one(index)).is_err() {
+                            break;
+                        }
+                    });
+                }
+                drop(sender);
+            });
+        });
+        let mut pending: BTreeMap<usize, Row> = BTreeMap::new();
+        let mut want = 0;
+        let mut result = Ok(());
+        'rows: for row in receiver.iter() {
+            pending.insert(row.index, row);
+            while let Some(row) = pending.remove(&want) {
+                if let Err(e) = consume(row) {
+                    result = Err(e);
+                    break 'rows;
+                }
+                want += 1;
+                let (count, changed) = written;
+                *count.lock().unwrap_or_else(|p| p.into_inner()) = want;
+                changed.notify_all();
+            }
+        }
+        if result.is_err() {
+            stop.store(true, Ordering::Relaxed);
+            let (count, changed) = written;
+            let _guard = count.lock().unwrap_or_else(|p| p.into_inner());
+            changed.notify_all();
+        }
+        drop(receiver);
+        result
+    })
+}
+
+/// The rows' columns after the varied keys'.
+pub const COLUMNS: [&str; 14] = [
+    "feasible",
+    "first_violation",
+    "limiting_joint",
+    "limiting_share",
+    "force_headroom_n",
+    "headroom_joint",
+    "min_link_wall_clearance_m",
+    "max_tracking_error_m",
+    "min_manipulability",
+    "limiting_speed_share",
+    "duration_s",
+    "error",
+    "build_seconds",
+    "simulate_seconds",
+];
+
+/// A float in its shortest round-trip form (`inf` for an unbounded headroom); none is empty.
+fn number(v: Option<f64>) -> String {
+    v.map(|v| format!("{v}")).unwrap_or_default()
+}
+
+fn whole(v: Option<usize>) -> String {
+    v.map(|v| v.to_string()).unwrap_or_default()
+}
+
+/// A JSON number, or null for none or a non-finite number.
+fn json_number(v: Option<f64>) -> serde_json::Value {
+    v.and_then(serde_json::Number::from_f64)
+        .map_or(serde_json::Value::Null, serde_json::Value::Number)
+}
+
+/// A `--vary` value as JSON: the number it reads as, or its text.
+fn json_value(text: &str) -> serde_json::Value {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() => json_number(Some(v)),
+        _ => serde_json::Value::String(text.to_string()),
+    }
+}
+
+/// `sweep.csv` and `sweep.jsonl`, written a row at a time.
+struct Writer<'a> {
+    grid: &'a Grid,
+    csv: csv::Writer<std::io::BufWriter<std::fs::File>>,
+    jsonl: std::io::BufWriter<std::fs::File>,
+}
+
+impl<'a> Writer<'a> {
+    fn create(dir: &Path, grid: &'a Grid) -> Result<Self> {
+        let open = |name: &str| {
+            std::fs::File::create(dir.join(name))
+                .map(std::io::BufWriter::new)
+                .with_context(|| format!("cannot create {}", crate::output::set::shown(&dir.join(name)).display()))
+        };
+        let mut csv = csv::Writer::from_writer(open(names::SWEEP_CSV)?);
+        let header: Vec<&str> = grid
+            .axes
+            .iter()
+            .map(|a| a.key.as_str())
+            .chain(COLUMNS)
+            .collect();
+        csv.write_record(&header)?;
+        Ok(Writer {
+            grid,
+            csv,
+            jsonl: open(names::SWEEP_JSONL)?,
+        })
+    }
+
+    fn write(&mut self, row: &Row) -> Result<()> {
+        let cell = self.grid.cell(row.index);
+        let values: Vec<&str> = cell
+            .iter()
+            .zip(&self.grid.axes)
+            .map(|(&i, a)| a.values[i].as_str())
+            .collect();
+        let mut record: Vec<String> = values.iter().map(|v| v.to_string()).collect();
+        let mut json = serde_json::Map::new();
+        for (axis, v) in self.grid.axes.iter().zip(&values) {
+            json.insert(axis.key.clone(), json_value(v));
+        }
+        let (m, error) = match &row.outcome {
+            Ok(m) => (Some(m), None),
+            Err(e) => (None, Some(e.as_str())),
+        };
+        let f = |get: fn(&Metrics) -> Option<f64>| m.and_then(get);
+        let u = |get: fn(&Metrics) -> Option<usize>| m.and_then(get);
+        let feasible = m.map(|m| m.feasible);
+        let first = m.and_then(|m| m.first_violation);
+        let floats: [(&str, Option<f64>); 7] = [
+            ("limiting_share", f(|m| m.limiting_share)),
+            ("force_headroom_n", f(|m| m.force_headroom_n)),
+            ("min_link_wall_clearance_m", f(|m| m.min_link_wall_clearance_m)),
+            ("max_tracking_error_m", f(|m| Some(m.max_tracking_error_m))),
+            ("min_manipulability", f(|m| Some(m.min_manipulability))),
+            ("limiting_speed_share", f(|m| m.limiting_speed_share)),
+            ("duration_s", f(|m| Some(m.duration_s))),
+        ];
+        let float = |name: &str| floats.iter().find(|(n, _)| *n == name).and_then(|(_, v)| *v);
+        record.extend([
+            feasible.map(|b| b.to_string()).unwrap_or_default(),
+            first.unwrap_or_default().to_string(),
+            whole(u(|m| m.limiting_joint)),
+            number(float("limiting_share")),
+            number(float("force_headroom_n")),
+            whole(u(|m| m.headroom_joint)),
+            number(float("min_link_wall_clearance_m")),
+            number(float("max_tracking_error_m")),
+            number(float("min_manipulability")),
+            number(float("limiting_speed_share")),
+            number(float("duration_s")),
+            error.unwrap_or_default().to_string(),
+            number(Some(row.build_seconds)),
+            number(Some(row.simulate_seconds)),
+        ]);
+        self.csv.write_record(&record)?;
+
+        use serde_json::Value;
+        json.insert("feasible".into(), feasible.map_or(Value::Null, Value::Bool));
+        json.insert(
+            "first_violation".into(),
+            first.map_or(Value::Null, |k| Value::String(k.into())),
+        );
+        json.insert("limiting_joint".into(), u(|m| m.limiting_joint).into());
+        json.insert("limiting_share".into(), json_number(float("limiting_share")));
+        let headroom = float("force_headroom_n");
+        json.insert("force_headroom_n".into(), json_number(headroom));
+        json.insert(
+            "force_headroom_status".into(),
+            match (m, headroom) {
+                (None, _) => Value::Null,
+                (Some(_), None) => "none".into(),
+                (Some(_), Some(h)) if h.is_infinite() => "unbounded".into(),
+                (Some(_), Some(_)) => "bounded".into(),
+            },
+        );
+        json.insert("headroom_joint".into(), u(|m| m.headroom_joint).into());
+        for name in [
+            "min_link_wall_clearance_m",
+            "max_tracking_error_m",
+            "min_manipulability",
+            "limiting_speed_share",
+            "duration_s",
+        ] {
+            json.insert(name.into(), json_number(float(name)));
+        }
+        json.insert("error".into(), error.map_or(Value::Null, |e| e.into()));
+        json.insert("build_seconds".into(), json_number(Some(row.build_seconds)));
+        json.insert("simulate_seconds".into(), json_number(Some(row.simulate_seconds)));
+        json.insert("verdict_lines".into(), row.lines.clone().into());
+        serde_json::to_writer(&mut self.jsonl, &Value::Object(json))?;
+        self.jsonl.write_all(b"\n")?;
+        Ok(())
+    }
+
+    fn finish(mut self) -> Result<()> {
+        self.csv.flush()?;
+        let file = self.csv.into_inner().map_err(|e| e.into_error())?;
+        file.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        self.jsonl.flush()?;
+        Ok(())
+    }
+}
+
+/// The best feasible run so far: the largest force headroom, ties to the smaller limiting
+/// share, then to the earlier run.
+#[derive(Default)]
+struct Best {
+    best: Option<(usize, f64, f64)>,
+}
+
+impl Best {
+    /// The ordering key of a feasible run: headroom (none is the least), share (none is 0).
+    fn key(m: &Metrics) -> (f64, f64) {
+        (
+            m.force_headroom_n.unwrap_or(f64::NEG_INFINITY),
+            m.limiting_share.unwrap_or(0.0),
+        )
+    }
+
+    fn add(&mut self, row: &Row) {
+        let Ok(m) = &row.outcome else { return };
+        if !m.feasible {
+            return;
+        }
+        let (h, s) = Self::key(m);
+        let better = match self.best {
+            None => true,
+            Some((_, bh, bs)) => h > bh || (h == bh && s < bs),
+        };
+        if better {
+            self.best = Some((row.index, h, s));
+        }
+    }
+}
+
+/// `text` as one shell word.
+fn shell_word(text: &str) -> String {
+    let plain = |c: char| c.is_ascii_alphanumeric() || "._-+=/:,@%".contains(c);
+    if !text.is_empty() && text.chars().all(plain) {
+        text.to_string()
+    } else {
+        format!("'{}'", text.replace('\'', "'\\''"))
+    }
+}
+
+/// `scriber sweep`: checks the arguments and the grid, runs every cell, writes the rows (and
+/// the heatmap) into a staging folder swapped in at the end, prints the count of feasible
+/// runs and the best one.
+pub fn run(args: &SweepArgs) -> Result<ExitCode> {
+    let set = args
+        .set
+        .iter()
+        .map(|o| Override::parse(o))
+        .collect::<scriber::error::Result<Vec<_>>>()?;
+    let grid = Grid::from_args(&args.vary)?;
+    // The file with the --set overrides must read: a bad file or --set is bad input, not a
+    // failed run.
+    Scenario::load_with(&args.scenario, &set)?;
+    let path = &args.scenario;
+    let plan = Plan {
+        text: scriber::io::read_text_file(path, "scenario", scriber::io::MAX_SCENARIO_BYTES)?,
+        source_name: path.display().to_string(),
+        base: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+        default_name: path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default(),
+        set,
+        grid,
+    };
+    check_keys(&plan)?;
+    let grid = &plan.grid;
+    let jobs = match args.jobs {
+        Some(n) => usize::from(n),
+        None => std::thread::available_parallelism().map_or(1, usize::from),
+    };
+    let outputs = OutputSet::begin_for(&args.out, args.quiet, &names::SWEEP_ALL)?;
+    let dir = outputs.dir().to_path_buf();
+    let mut writer = Writer::create(&dir, grid)?;
+    let mut heatmap = None;
+    if grid.axes.len() >= 2 && !args.no_plots {
+        let cells = Heatmap::cells_of(grid);
+        if cells <= MAX_HEATMAP_CELLS {
+            heatmap = Some(Heatmap::new(grid, args.color));
+        } else if !args.quiet {
+            eprintln!(
+                "note: no heatmap: the first two varied keys make {cells} cells, more than the {MAX_HEATMAP_CELLS} a heatmap draws"
+            );
+        }
+    }
+    let mut best = Best::default();
+    let (mut feasible, mut failed) = (0usize, 0usize);
+    let progress = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        // indicatif draws nothing when standard error is not a terminal.
+        let bar = indicatif::ProgressBar::new(grid.runs as u64);
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{msg} [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, {eta} left",
+        ) {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_message(format!("scriber sweep on {jobs} job(s)"));
+        bar
+    };
+    let started = Instant::now();
+    let mut simulate_total = 0.0;
+    run_all(&plan, jobs, |row| {
+        writer.write(&row)?;
+        match &row.outcome {
+            Ok(m) if m.feasible => feasible += 1,
+            Ok(_) => {}
+            Err(_) => failed += 1,
+        }
+        simulate_total += row.simulate_seconds;
+        best.add(&row);
+        if let Some(h) = &mut heatmap {
+            h.add(&row);
+        }
+        progress.inc(1);
+        Ok(())
+    })?;
+    progress.finish_and_clear();
+    writer.finish()?;
+    let wall = started.elapsed().as_secs_f64();
+    let mut written = vec![names::SWEEP_CSV.to_string(), names::SWEEP_JSONL.to_string()];
+    if let Some(h) = &heatmap {
+        h.write(
+            &dir.join(names::HEATMAP_SVG),
+            &dir.join(names::HEATMAP_PNG),
+            best.best.map(|b| b.0),
+        )
+        .with_context(|| format!("cannot write the heatmap into {}", args.out.display()))?;
+        written.push("heatmap.svg/png".into());
+    }
+    outputs.commit()?;
+    if failed == grid.runs {
+        eprintln!(
+            "warning: none of the {} runs could be built or simulated: see the error column of {}",
+            grid.runs,
+            args.out.join(names::SWEEP_CSV).display()
+        );
+    }
+    if args.quiet {
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{} runs on {jobs} job(s) in {wall:.2} s ({simulate_total:.2} s simulating): {feasible} feasible, {} not feasible, {failed} could not be built or simulated",
+        grid.runs,
+        grid.runs - feasible - failed
+    );
+    match best.best {
+        Some((index, headroom, share)) => {
+            let headroom = if headroom == f64::NEG_INFINITY {
+                "none".to_string()
+            } else {
+                format!("{headroom:.1} N")
+            };
+            println!(
+                "best: run {} ({}): force headroom {headroom}, limiting share {:.1}%",
+                index + 1,
+                grid.settings(index).join(", "),
+                share * 100.0
+            );
+            let mut line = format!("  scriber draw {}", shell_word(&args.scenario.display().to_string()));
+            for s in args.set.iter().cloned().chain(grid.settings(index)) {
+                line.push_str(&format!(" --set {}", shell_word(&s)));
+            }
+            println!("{line}");
+        }
+        None => println!("best: no run is feasible"),
+    }
+    println!("wrote {} ({})", args.out.display(), written.join(", "));
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Refuses a varied key the file cannot take (unknown, or of a type no value of the list has):
+/// its first value with the `--set` overrides is read, and an error of the file's structure
+/// (as opposed to a value out of range, or an arm that cannot reach) is bad input.
+fn check_keys(plan: &Plan) -> Result<()> {
+    for axis in &plan.grid.axes {
+        let mut overrides = plan.set.clone();
+        overrides.push(
+            Override::parse(&format!("{}={}", axis.key, axis.values[0])).expect("checked with the grid"),
+        );
+        let read = Scenario::from_str_with(
+            &plan.text,
+            &plan.source_name,
+            &plan.base,
+            &plan.default_name,
+            &overrides,
+        );
+        if let Err(e @ scriber::error::Error::Toml(_)) = read {
+            return Err(anyhow::Error::new(e)
+                .context(format!("--vary {}={}...: the scenario cannot take this key", axis.key, axis.values[0])));
+        }
+    }
+    Ok(())
+}
