@@ -126,7 +126,12 @@ pub struct SweepArgs {
     /// A key to vary, as `--set` names it: `KEY=START:STOP:COUNT` (COUNT evenly spaced values
     /// from START to STOP, both included) or `KEY=v1,v2,...` (each value as `--set` types it).
     /// Repeatable: every combination runs, the first --vary varying slowest.
-    #[arg(long = "vary", value_name = "KEY=VALUES", required = true, allow_hyphen_values = true)]
+    #[arg(
+        long = "vary",
+        value_name = "KEY=VALUES",
+        required = true,
+        allow_hyphen_values = true
+    )]
     pub vary: Vec<String>,
     /// Set a scenario key for every run, as `scriber draw --set` does (repeatable; a --vary of
     /// the same key wins).

@@ -121,9 +121,7 @@ impl Heatmap {
             (old, new) if new.rank() != old.rank() => new.rank() > old.rank(),
             (Cell::Feasible(old), Cell::Feasible(new)) => match self.color {
                 HeatmapColor::Share => new.unwrap_or(0.0) < old.unwrap_or(0.0),
-                HeatmapColor::Headroom => {
-                    new.unwrap_or(f64::NEG_INFINITY) > old.unwrap_or(f64::NEG_INFINITY)
-                }
+                HeatmapColor::Headroom => new.unwrap_or(f64::NEG_INFINITY) > old.unwrap_or(f64::NEG_INFINITY),
             },
             _ => false,
         };
@@ -280,14 +278,22 @@ fn draw_heatmap<DB: DrawingBackend>(
         let text = col_label(&(c as i32));
         if !text.is_empty() {
             let (x, y) = to_px(c as f64 + 0.5, 0.0);
-            root.draw(&Text::new(text, (x, y + 8), tick.pos(Pos::new(HPos::Center, VPos::Top))))?;
+            root.draw(&Text::new(
+                text,
+                (x, y + 8),
+                tick.pos(Pos::new(HPos::Center, VPos::Top)),
+            ))?;
         }
     }
     for r in 0..nr {
         let text = row_label(&(r as i32));
         if !text.is_empty() {
             let (x, y) = to_px(0.0, r as f64 + 0.5);
-            root.draw(&Text::new(text, (x - 8, y), tick.pos(Pos::new(HPos::Right, VPos::Center))))?;
+            root.draw(&Text::new(
+                text,
+                (x - 8, y),
+                tick.pos(Pos::new(HPos::Right, VPos::Center)),
+            ))?;
         }
     }
 
@@ -308,7 +314,14 @@ fn draw_heatmap<DB: DrawingBackend>(
             let (fill, text) = match cell {
                 Cell::Empty | Cell::Failed => (FAILED_FILL, "x".to_string()),
                 Cell::Infeasible(kind) => (INFEASIBLE_FILL, letter(kind).to_string()),
-                Cell::Feasible(Some(v)) => (colour(scale(v)), if in_cell { label(map.color, v) } else { String::new() }),
+                Cell::Feasible(Some(v)) => (
+                    colour(scale(v)),
+                    if in_cell {
+                        label(map.color, v)
+                    } else {
+                        String::new()
+                    },
+                ),
                 Cell::Feasible(None) => (colour(0.0), if in_cell { "-".into() } else { String::new() }),
             };
             let (ci, ri) = (c as i32, r as i32);
@@ -326,12 +339,18 @@ fn draw_heatmap<DB: DrawingBackend>(
                     _ => false,
                 };
                 let colour = if dark { WHITE } else { TEXT_COLOR };
-                let size = if matches!(cell, Cell::Feasible(_)) { cell_font } else { cell_font.max(11.0) };
+                let size = if matches!(cell, Cell::Feasible(_)) {
+                    cell_font
+                } else {
+                    cell_font.max(11.0)
+                };
                 let (x, y) = to_px(c as f64 + 0.5, r as f64 + 0.5);
                 root.draw(&Text::new(
                     text,
                     (x, y),
-                    bold_font(size).color(&colour).pos(Pos::new(HPos::Center, VPos::Center)),
+                    bold_font(size)
+                        .color(&colour)
+                        .pos(Pos::new(HPos::Center, VPos::Center)),
                 ))?;
             }
         }
@@ -358,14 +377,25 @@ fn draw_heatmap<DB: DrawingBackend>(
                 colour(t0 + 0.5 / steps as f64).filled(),
             ))?;
         }
-        bar.draw(&Rectangle::new([(left, top), (right, bottom)], TEXT_COLOR.stroke_width(1)))?;
+        bar.draw(&Rectangle::new(
+            [(left, top), (right, bottom)],
+            TEXT_COLOR.stroke_width(1),
+        ))?;
         let name = |v: f64| match map.color {
             HeatmapColor::Share => format!("{:.1}%", v * 100.0),
             HeatmapColor::Headroom => format!("{} N", fmt_short(v)),
         };
         let _ = bw;
-        bar.draw(&Text::new(name(hi), (right + 6, top), tick.pos(Pos::new(HPos::Left, VPos::Center))))?;
-        bar.draw(&Text::new(name(lo), (right + 6, bottom), tick.pos(Pos::new(HPos::Left, VPos::Center))))?;
+        bar.draw(&Text::new(
+            name(hi),
+            (right + 6, top),
+            tick.pos(Pos::new(HPos::Left, VPos::Center)),
+        ))?;
+        bar.draw(&Text::new(
+            name(lo),
+            (right + 6, bottom),
+            tick.pos(Pos::new(HPos::Left, VPos::Center)),
+        ))?;
         if hi > lo {
             bar.draw(&Text::new(
                 name((lo + hi) / 2.0),
@@ -385,14 +415,21 @@ fn draw_heatmap<DB: DrawingBackend>(
             _ => {}
         }
     }
-    kinds.sort_by_key(|k| k.map_or(99, |k| ViolationKind::ALL.iter().position(|x| *x == k).unwrap_or(98)));
+    kinds.sort_by_key(|k| {
+        k.map_or(99, |k| {
+            ViolationKind::ALL.iter().position(|x| *x == k).unwrap_or(98)
+        })
+    });
     let mut lines = Vec::new();
     if !kinds.is_empty() {
         let each: Vec<String> = kinds
             .iter()
             .map(|k| format!("{} {}", letter(*k), k.map_or("unknown", |k| k.label())))
             .collect();
-        lines.push(format!("grey: not feasible, by first violation: {}", each.join(", ")));
+        lines.push(format!(
+            "grey: not feasible, by first violation: {}",
+            each.join(", ")
+        ));
     }
     let mut second = Vec::new();
     if failed {
@@ -426,7 +463,10 @@ mod tests {
     #[test]
     fn labels_are_spread_and_keep_the_last() {
         let shown: Vec<usize> = (0..30).filter(|&i| shown_label(i, 30, 12)).collect();
-        assert!(shown.len() <= 13 && shown.contains(&0) && shown.contains(&29), "{shown:?}");
+        assert!(
+            shown.len() <= 13 && shown.contains(&0) && shown.contains(&29),
+            "{shown:?}"
+        );
         assert!((0..5).all(|i| shown_label(i, 5, 12)));
     }
 }

@@ -26,6 +26,8 @@ pub struct Axis {
     pub key: String,
     /// Its values, in order.
     pub values: Vec<String>,
+    /// The `--vary` as given (for messages).
+    pub text: String,
 }
 
 /// Every combination of the axes' values: run `i`'s cell is `i` written in the mixed radix of
@@ -146,7 +148,11 @@ pub fn parse_vary(text: &str) -> Result<Axis> {
         }
         items.iter().map(|v| v.trim().to_string()).collect()
     };
-    Ok(Axis { key, values })
+    Ok(Axis {
+        key,
+        values,
+        text: text.to_string(),
+    })
 }
 
 /// `START:STOP:COUNT` as value texts: the ends exact, the values between
@@ -281,7 +287,10 @@ mod tests {
         for (text, needle) in [
             ("wall.point[0]=0.5:0.4:0", "COUNT must be at least 1"),
             ("wall.point[0]=0.5:0.4:-2", "COUNT must be at least 1"),
-            ("wall.point[0]=0.5:0.4", "expected KEY=START:STOP:COUNT or KEY=v1,v2,..."),
+            (
+                "wall.point[0]=0.5:0.4",
+                "expected KEY=START:STOP:COUNT or KEY=v1,v2,...",
+            ),
             ("wall.point[0]", "expected KEY=START:STOP:COUNT or KEY=v1,v2,..."),
             ("wall.point[0]=", "no values"),
             ("wall.point[0]=1,,2", "an empty value"),
@@ -311,7 +320,9 @@ mod tests {
             .to_string();
         assert!(err.contains("2000000 runs (1000 x 1000 x 2)"), "{err}");
         assert!(err.contains(&MAX_SWEEP_RUNS.to_string()), "{err}");
-        let err = Grid::from_args(&["a=1,2".into(), "a=3".into()]).unwrap_err().to_string();
+        let err = Grid::from_args(&["a=1,2".into(), "a=3".into()])
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("varied twice"), "{err}");
     }
 }

@@ -10,9 +10,9 @@
 use super::heatmap::{Heatmap, MAX_HEATMAP_CELLS};
 use super::Grid;
 use crate::cli::SweepArgs;
+use crate::output::names;
 use crate::output::run::DrawRun;
 use crate::output::set::OutputSet;
-use crate::output::names;
 use anyhow::{Context, Result};
 use scriber::task::scenario::{Override, Scenario};
 use scriber::task::simulate::simulate;
@@ -120,7 +120,9 @@ impl Plan {
                     .map(String::as_str)
                     .or_else(|| panic.downcast_ref::<&str>().copied())
                     .unwrap_or("a panic");
-                Err(format!("internal error (a bug in scriber, please report it): {what}"))
+                Err(format!(
+                    "internal error (a bug in scriber, please report it): {what}"
+                ))
             }
         };
         row
@@ -271,15 +273,15 @@ impl<'a> Writer<'a> {
         let open = |name: &str| {
             std::fs::File::create(dir.join(name))
                 .map(std::io::BufWriter::new)
-                .with_context(|| format!("cannot create {}", crate::output::set::shown(&dir.join(name)).display()))
+                .with_context(|| {
+                    format!(
+                        "cannot create {}",
+                        crate::output::set::shown(&dir.join(name)).display()
+                    )
+                })
         };
         let mut csv = csv::Writer::from_writer(open(names::SWEEP_CSV)?);
-        let header: Vec<&str> = grid
-            .axes
-            .iter()
-            .map(|a| a.key.as_str())
-            .chain(COLUMNS)
-            .collect();
+        let header: Vec<&str> = grid.axes.iter().map(|a| a.key.as_str()).chain(COLUMNS).collect();
         csv.write_record(&header)?;
         Ok(Writer {
             grid,
@@ -435,9 +437,14 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         .map(|o| Override::parse(o))
         .collect::<scriber::error::Result<Vec<_>>>()?;
     let grid = Grid::from_args(&args.vary)?;
-    // The file with the --set overrides must read: a bad file or --set is bad input, not a
-    // failed run.
-    Scenario::load_with(&args.scenario, &set)?;
+    // The file with the --set overrides must read as a scenario file: a missing file, a
+    // syntax error or an unknown key is bad input, not a failed run. Its values may still be
+    // refused (a gain too high for the file's step) when a varied key makes them right.
+    if let Err(e @ (scriber::error::Error::Read(_) | scriber::error::Error::Toml(_))) =
+        Scenario::load_with(&args.scenario, &set)
+    {
+        return Err(e.into());
+    }
     let path = &args.scenario;
     let plan = Plan {
         text: scriber::io::read_text_file(path, "scenario", scriber::io::MAX_SCENARIO_BYTES)?,
@@ -544,7 +551,10 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
                 grid.settings(index).join(", "),
                 share * 100.0
             );
-            let mut line = format!("  scriber draw {}", shell_word(&args.scenario.display().to_string()));
+            let mut line = format!(
+                "  scriber draw {}",
+                shell_word(&args.scenario.display().to_string())
+            );
             for s in args.set.iter().cloned().chain(grid.settings(index)) {
                 line.push_str(&format!(" --set {}", shell_word(&s)));
             }
@@ -573,8 +583,10 @@ fn check_keys(plan: &Plan) -> Result<()> {
             &overrides,
         );
         if let Err(e @ scriber::error::Error::Toml(_)) = read {
-            return Err(anyhow::Error::new(e)
-                .context(format!("--vary {}={}...: the scenario cannot take this key", axis.key, axis.values[0])));
+            return Err(anyhow::Error::new(e).context(format!(
+                "--vary {}: the scenario cannot take this key or this kind of value",
+                scriber::limits::echo(&axis.text)
+            )));
         }
     }
     Ok(())

@@ -14,5 +14,6 @@ mod eval;
 mod faults;
 mod outputs;
 mod robot;
+mod sweep;
 mod urdf;
 mod verdict;
