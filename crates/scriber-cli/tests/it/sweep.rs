@@ -97,7 +97,7 @@ fn rows_follow_the_grid_in_order() {
 }
 
 /// Each row's numbers are those `scriber draw` gives for the same cell (the `--set` overrides
-/// applied to every run, then the cell's), to the last bit; its verdict lines are
+/// applied to every run, then the cell's, which win over a `--set` of the same key), to the last bit; its verdict lines are
 /// summary.json's.
 #[test]
 fn rows_equal_draw_runs_of_their_cell() {
@@ -105,6 +105,8 @@ fn rows_equal_draw_runs_of_their_cell() {
     let out = dir.path().join("sweep");
     let set = [
         "solver.method=closed-loop",
+        // Set for every run, and varied: the --vary wins, as a later --set does in draw.
+        "contact.force=99",
         "timing.samples_per_segment=40",
         "contact.friction=0.4",
     ];
