@@ -153,22 +153,26 @@ fn metrics(run: &DrawRun) -> Metrics {
     }
 }
 
-/// Runs every cell of `plan` on `jobs` threads and hands the rows to `consume` in grid order.
-/// The first error of `consume` stops the runs and is returned.
-fn run_all(plan: &Plan, jobs: usize, mut consume: impl FnMut(Row) -> Result<()>) -> Result<()> {
+/// Runs `run_one` for every index below `runs` on `jobs` threads and hands the rows to
+/// `consume` in index order. The first error of `consume` stops the runs and is returned.
+fn run_all(
+    runs: usize,
+    jobs: usize,
+    run_one: impl Fn(usize) -> Row + Sync,
+    mut consume: impl FnMut(Row) -> Result<()>,
+) -> Result<()> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs)
         .thread_name(|i| format!("scriber-sweep-{i}"))
         .build()
         .context("cannot start the worker threads")?;
-    let runs = plan.grid.runs;
     let next = AtomicUsize::new(0);
     let stop = AtomicBool::new(false);
     // How many rows are written, for the workers' window.
     let written = (Mutex::new(0usize), Condvar::new());
     let (sender, receiver) = mpsc::channel::<Row>();
     std::thread::scope(|scope| {
-        let (next, stop, written) = (&next, &stop, &written);
+        let (next, stop, written, run_one) = (&next, &stop, &written, &run_one);
         scope.spawn(move || {
             pool.scope(|s| {
                 for _ in 0..jobs {
@@ -185,7 +189,7 @@ fn run_all(plan: &Plan, jobs: usize, mut consume: impl FnMut(Row) -> Result<()>)
                                 count = changed.wait(count).unwrap_or_else(|p| p.into_inner());
                             }
                         }
-                        if stop.load(Ordering::Relaxed) || sender.send(plan.run_one(index)).is_err() {
+                        if stop.load(Ordering::Relaxed) || sender.send(run_one(index)).is_err() {
                             break;
                         }
                     });
@@ -494,21 +498,26 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     };
     let started = Instant::now();
     let mut simulate_total = 0.0;
-    run_all(&plan, jobs, |row| {
-        writer.write(&row)?;
-        match &row.outcome {
-            Ok(m) if m.feasible => feasible += 1,
-            Ok(_) => {}
-            Err(_) => failed += 1,
-        }
-        simulate_total += row.simulate_seconds;
-        best.add(&row);
-        if let Some(h) = &mut heatmap {
-            h.add(&row);
-        }
-        progress.inc(1);
-        Ok(())
-    })?;
+    run_all(
+        grid.runs,
+        jobs,
+        |i| plan.run_one(i),
+        |row| {
+            writer.write(&row)?;
+            match &row.outcome {
+                Ok(m) if m.feasible => feasible += 1,
+                Ok(_) => {}
+                Err(_) => failed += 1,
+            }
+            simulate_total += row.simulate_seconds;
+            best.add(&row);
+            if let Some(h) = &mut heatmap {
+                h.add(&row);
+            }
+            progress.inc(1);
+            Ok(())
+        },
+    )?;
     progress.finish_and_clear();
     writer.finish()?;
     let wall = started.elapsed().as_secs_f64();
@@ -590,4 +599,79 @@ fn check_keys(plan: &Plan) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(index: usize) -> Row {
+        Row {
+            index,
+            outcome: Err(String::new()),
+            lines: Vec::new(),
+            build_seconds: 0.0,
+            simulate_seconds: 0.0,
+        }
+    }
+
+    /// Rows come out in index order although the first finishes last, and while it runs the
+    /// other worker starts no run more than the window ahead: the reorder buffer stays small
+    /// whatever the number of runs.
+    #[test]
+    fn rows_come_in_order_and_workers_stay_within_the_window() {
+        let runs = 4 * REORDER_WINDOW;
+        let first_done = AtomicBool::new(false);
+        let furthest = AtomicUsize::new(0);
+        let mut seen = Vec::new();
+        run_all(
+            runs,
+            2,
+            |i| {
+                if i == 0 {
+                    // Long enough for the other worker to run to the end of the grid, were it
+                    // not held back.
+                    std::thread::sleep(std::time::Duration::from_millis(300));
+                    first_done.store(true, Ordering::SeqCst);
+                } else if !first_done.load(Ordering::SeqCst) {
+                    furthest.fetch_max(i, Ordering::SeqCst);
+                }
+                row(i)
+            },
+            |r| {
+                seen.push(r.index);
+                Ok(())
+            },
+        )
+        .unwrap();
+        assert_eq!(seen, (0..runs).collect::<Vec<_>>());
+        let furthest = furthest.load(Ordering::SeqCst);
+        assert!(
+            furthest < REORDER_WINDOW,
+            "a run {furthest} started while run 0 was running"
+        );
+    }
+
+    /// An error while writing stops the runs and is returned.
+    #[test]
+    fn a_write_error_stops_the_sweep() {
+        let started = AtomicUsize::new(0);
+        let result = run_all(
+            100_000,
+            2,
+            |i| {
+                started.fetch_add(1, Ordering::SeqCst);
+                row(i)
+            },
+            |r| {
+                if r.index == 10 {
+                    anyhow::bail!("disk full")
+                } else {
+                    Ok(())
+                }
+            },
+        );
+        assert_eq!(result.unwrap_err().to_string(), "disk full");
+        assert!(started.load(Ordering::SeqCst) < 100_000);
+    }
 }
