@@ -213,10 +213,27 @@ fn label(color: HeatmapColor, v: f64) -> String {
     }
 }
 
-/// At most `most` of `count` labels, evenly spread.
-fn shown_label(i: usize, count: usize, most: usize) -> bool {
-    let step = count.div_ceil(most).max(1);
-    i % step == 0 || i + 1 == count
+/// A value as a tick label: a number to 4 significant digits (`31.67`, not `31.666666667`),
+/// anything else as written (cut when long).
+fn tick_text(value: &str) -> String {
+    match value.parse::<f64>() {
+        Ok(v) if v.is_finite() && v != 0.0 && v.abs() < 1e6 => {
+            let decimals = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+            let text = format!("{v:.decimals$}");
+            let text = if text.contains('.') {
+                text.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                text
+            };
+            if text.len() < value.len() {
+                text
+            } else {
+                value.to_string()
+            }
+        }
+        _ if value.chars().count() > 16 => format!("{}...", value.chars().take(14).collect::<String>()),
+        _ => value.to_string(),
+    }
 }
 
 fn draw_heatmap<DB: DrawingBackend>(
@@ -232,27 +249,17 @@ fn draw_heatmap<DB: DrawingBackend>(
     let range = map.range();
     let tick = text_style(TICK_SIZE, TEXT_COLOR);
 
+    // Tick labels are the cells' values, short; the row labels' width sizes their area.
+    let col_text: Vec<String> = map.col_values.iter().map(|v| tick_text(v)).collect();
+    let row_text: Vec<String> = map.row_values.iter().map(|v| tick_text(v)).collect();
+    let width = |t: &String| font(TICK_SIZE).box_size(t).map_or(8 * t.len() as u32, |b| b.0);
+    let row_w = row_text.iter().map(width).max().unwrap_or(40);
+    let col_w = col_text.iter().map(width).max().unwrap_or(40);
     let mut chart = ChartBuilder::on(&plot)
         .margin(12)
         .x_label_area_size(64)
-        .y_label_area_size(110)
+        .y_label_area_size(row_w + 52)
         .build_cartesian_2d(0..nc as i32, 0..nr as i32)?;
-    let col_label = |v: &i32| -> String {
-        let i = *v as usize;
-        if *v >= 0 && i < nc && shown_label(i, nc, 12) {
-            map.col_values[i].clone()
-        } else {
-            String::new()
-        }
-    };
-    let row_label = |v: &i32| -> String {
-        let i = *v as usize;
-        if *v >= 0 && i < nr && shown_label(i, nr, 16) {
-            map.row_values[i].clone()
-        } else {
-            String::new()
-        }
-    };
     chart
         .configure_mesh()
         .disable_mesh()
@@ -266,7 +273,8 @@ fn draw_heatmap<DB: DrawingBackend>(
         .axis_desc_style(font(AXIS_DESC_SIZE).color(&TEXT_COLOR))
         .label_style(tick.clone())
         .draw()?;
-    // The tick labels at the cells' centres (a category each, not a number line).
+    // The tick labels at the cells' centres (a category each, not a number line), as many as
+    // fit without overlapping.
     let (x0, y1) = chart.backend_coord(&(0, 0));
     let (x1, y0) = chart.backend_coord(&(nc as i32, nr as i32));
     let to_px = |col: f64, row: f64| -> (i32, i32) {
@@ -274,9 +282,12 @@ fn draw_heatmap<DB: DrawingBackend>(
         let y = y1 as f64 + (y0 - y1) as f64 * row / nr as f64;
         (x.round() as i32, y.round() as i32)
     };
-    for c in 0..nc {
-        let text = col_label(&(c as i32));
-        if !text.is_empty() {
+    let cell_w = f64::from((x1 - x0).max(1)) / nc as f64;
+    let cell_h = f64::from((y1 - y0).max(1)) / nr as f64;
+    let col_step = ((f64::from(col_w) + 14.0) / cell_w).ceil().max(1.0) as usize;
+    let row_step = ((TICK_SIZE + 8.0) / cell_h).ceil().max(1.0) as usize;
+    for (c, text) in col_text.into_iter().enumerate() {
+        if c % col_step == 0 {
             let (x, y) = to_px(c as f64 + 0.5, 0.0);
             root.draw(&Text::new(
                 text,
@@ -285,9 +296,8 @@ fn draw_heatmap<DB: DrawingBackend>(
             ))?;
         }
     }
-    for r in 0..nr {
-        let text = row_label(&(r as i32));
-        if !text.is_empty() {
+    for (r, text) in row_text.into_iter().enumerate() {
+        if r % row_step == 0 {
             let (x, y) = to_px(0.0, r as f64 + 0.5);
             root.draw(&Text::new(
                 text,
@@ -461,12 +471,14 @@ mod tests {
     }
 
     #[test]
-    fn labels_are_spread_and_keep_the_last() {
-        let shown: Vec<usize> = (0..30).filter(|&i| shown_label(i, 30, 12)).collect();
-        assert!(
-            shown.len() <= 13 && shown.contains(&0) && shown.contains(&29),
-            "{shown:?}"
-        );
-        assert!((0..5).all(|i| shown_label(i, 5, 12)));
+    fn tick_labels_are_short() {
+        assert_eq!(tick_text("31.666666666666668"), "31.67");
+        assert_eq!(tick_text("1.4486206896551725"), "1.449");
+        assert_eq!(tick_text("0.25"), "0.25");
+        assert_eq!(tick_text("-0.1"), "-0.1");
+        assert_eq!(tick_text("300"), "300");
+        assert_eq!(tick_text("0.0001234567"), "0.0001235");
+        assert_eq!(tick_text("ur5e"), "ur5e");
+        assert_eq!(tick_text("[0.5, 0, 0.4]"), "[0.5, 0, 0.4]");
     }
 }
