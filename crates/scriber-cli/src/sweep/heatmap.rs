@@ -8,7 +8,7 @@
 //! Built a row at a time as the rows arrive ([`Heatmap::add`]): one small cell per
 //! combination of the first two keys' values, whatever the other keys.
 
-use super::run::Row;
+use super::rows::Row;
 use super::Grid;
 use crate::cli::HeatmapColor;
 use crate::output::figures::chart::axis::fmt_short;

@@ -3,14 +3,15 @@
 //! Each `--vary KEY=START:STOP:COUNT` (or `KEY=v1,v2,...`) is an [`Axis`]; the [`Grid`] is
 //! every combination, the first axis varying slowest. Run `i` is the scenario file read with
 //! the `--set` overrides and then cell `i`'s, exactly as `scriber draw SCENARIO --set ...`
-//! reads it, and simulated in full with nothing kept but its summary ([`run`]). The rows go
-//! to `sweep.csv` and `sweep.jsonl` in grid order whatever the number of jobs, and a heatmap
+//! reads it, and simulated in full with nothing kept but its summary ([`run`]). The rows
+//! ([`rows`]) go to `sweep.csv` and `sweep.jsonl` in grid order whatever the number of jobs, and a heatmap
 //! of the first two axes is drawn ([`heatmap`]).
 //!
 //! The grid is checked before the first run: every `--vary` must parse, no key may be varied
 //! twice, and the number of runs is bounded ([`MAX_SWEEP_RUNS`], [`MAX_SWEEP_VALUES`] a key).
 
 mod heatmap;
+mod rows;
 mod run;
 
 use anyhow::{bail, Result};
