@@ -10,6 +10,7 @@ mod eval;
 mod output;
 mod place;
 mod robot;
+mod sweep;
 
 use clap::Parser;
 use std::process::ExitCode;
@@ -23,6 +24,7 @@ fn main() -> ExitCode {
         cli::Command::Eval(eval_args) => eval::run(&eval_args),
         cli::Command::Draw(draw_args) => draw::run(&draw_args),
         cli::Command::Place(place_args) => place::run(&place_args),
+        cli::Command::Sweep(sweep_args) => sweep::run(&sweep_args),
     };
     match result {
         Ok(code) => code,

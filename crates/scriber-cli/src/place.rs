@@ -9,6 +9,7 @@
 //! replaced as a whole, and prints the five best.
 
 use crate::cli::{PlaceArgs, PlaceObjective};
+use crate::output::names;
 use crate::output::set::OutputSet;
 use crate::output::write_atomic;
 use anyhow::{bail, Context, Result};
@@ -238,7 +239,7 @@ pub fn run(args: &PlaceArgs) -> Result<ExitCode> {
         objective: args.objective,
         tried: Mutex::new(Vec::new()),
     };
-    let outputs = OutputSet::begin_for(&args.out, args.quiet, &["best.toml", "candidates.csv"])?;
+    let outputs = OutputSet::begin_for(&args.out, args.quiet, &names::PLACE_ALL)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
@@ -292,12 +293,12 @@ pub fn run(args: &PlaceArgs) -> Result<ExitCode> {
     let mut ranked: Vec<&Candidate> = tried.iter().collect();
     ranked.sort_by(|a, b| ranking(a, b));
     let out = outputs.dir().to_path_buf();
-    write_candidates(&out.join("candidates.csv"), &ranges, &tried)?;
+    write_candidates(&out.join(names::PLACE_CANDIDATES), &ranges, &tried)?;
     let best = ranked.first().copied().filter(|c| c.error.is_empty());
     if let Some(best) = best {
         let overrides = search_overrides(&fixed, &ranges, &best.values);
         let best_text = Scenario::overridden_text(&text, &overrides)?;
-        write_atomic(&out.join("best.toml"), best_text.as_bytes())?;
+        write_atomic(&out.join(names::PLACE_BEST), best_text.as_bytes())?;
     }
     outputs.commit()?;
     print_top(&ranges, &ranked, cells, tried.len(), args);

@@ -8,7 +8,7 @@
 //!   in: between those two renames, a window of two system calls, the output folder does not
 //!   exist (the old set is whole beside it, under the staging name).
 //! - The user's own files in the output folder (every name a draw run does not write, see
-//!   [`super::names::ALL`]) are carried into the staging folder as hard links (folders are
+//!   [`super::names::ALL`], or those `scriber sweep` writes) are carried into the staging folder as hard links (folders are
 //!   recreated with their owner and permissions, not their timestamps; their files linked)
 //!   just before the swap, so they are in the output folder before and after it. A file that
 //!   cannot be linked (on another filesystem mounted inside the output folder, say) fails
@@ -53,24 +53,26 @@ pub fn shown(path: &Path) -> PathBuf {
 /// The output folder of a run being written, staged beside it until [`OutputSet::commit`];
 /// dropped uncommitted, the staging folder is removed and the output folder stays as it was.
 pub struct OutputSet {
-    /// The file names this command writes: the others in the folder are the user's.
-    outputs: &'static [&'static str],
     /// The output folder as the user named it (for messages).
     named: PathBuf,
     /// The output folder, absolute and with symbolic links resolved.
     target: PathBuf,
     staging: PathBuf,
+    /// The names this command writes; anything else in the output folder is the user's.
+    outputs: &'static [&'static str],
     done: bool,
 }
 
 impl OutputSet {
     /// Checks that `out` can be replaced as a whole, removes staging folders that killed runs
-    /// left beside it (saying so on stderr unless `quiet`), and creates this run's.
+    /// left beside it (saying so on stderr unless `quiet`), and creates this run's: the
+    /// outputs of a draw run ([`super::names::ALL`]).
     pub fn begin(out: &Path, quiet: bool) -> Result<Self> {
         Self::begin_for(out, quiet, &super::names::ALL)
     }
 
-    /// [`OutputSet::begin`] for a command whose outputs are the files named `outputs`.
+    /// [`OutputSet::begin`] for a command that writes the files named `outputs` (everything
+    /// else in the folder is carried over as the user's).
     pub fn begin_for(out: &Path, quiet: bool, outputs: &'static [&'static str]) -> Result<Self> {
         let target = resolve(out)?;
         let parent = target.parent().expect("resolve gives a path with a parent");
@@ -98,10 +100,10 @@ impl OutputSet {
         }
         *active() = Some((staging.clone(), target.clone()));
         Ok(OutputSet {
-            outputs,
             named: out.to_path_buf(),
             target,
             staging,
+            outputs,
             done: false,
         })
     }
@@ -472,7 +474,7 @@ mod tests {
         );
         folder_with(&target, "sketches", &[("idea.txt", "a circle")]);
         let staging = folder_with(dir.path(), "staging", &[("summary.json", "new")]);
-        carry_user_files(&target, &staging, &super::super::names::ALL).unwrap();
+        carry_user_files(&target, &staging, &crate::output::names::ALL).unwrap();
         assert_eq!(names(&staging), ["notes.txt", "sketches", "summary.json"]);
         assert_eq!(
             std::fs::read_to_string(staging.join("sketches/idea.txt")).unwrap(),

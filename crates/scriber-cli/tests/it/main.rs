@@ -15,5 +15,6 @@ mod faults;
 mod outputs;
 mod place;
 mod robot;
+mod sweep;
 mod urdf;
 mod verdict;
