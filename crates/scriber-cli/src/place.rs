@@ -296,7 +296,8 @@ pub fn run(args: &PlaceArgs) -> Result<ExitCode> {
     write_candidates(&out.join(names::PLACE_CANDIDATES), &ranges, &tried)?;
     let best = ranked.first().copied().filter(|c| c.error.is_empty());
     if let Some(best) = best {
-        let overrides = search_overrides(&fixed, &ranges, &best.values);
+        let mut overrides = search_overrides(&fixed, &ranges, &best.values);
+        overrides.extend(absolute_paths(&text, base)?);
         let best_text = Scenario::overridden_text(&text, &overrides)?;
         write_atomic(&out.join(names::PLACE_BEST), best_text.as_bytes())?;
     }
@@ -306,6 +307,36 @@ pub fn run(args: &PlaceArgs) -> Result<ExitCode> {
         Some(b) if b.feasible => ExitCode::SUCCESS,
         _ => ExitCode::from(1),
     })
+}
+
+/// The scenario's file names made absolute (`robot` when it names a file, each shape's
+/// `file`), so that `best.toml`, written elsewhere, reads the same files.
+fn absolute_paths(text: &str, base: &Path) -> Result<Vec<Override>> {
+    let table: toml::Table = toml::from_str(text).context("the scenario as TOML")?;
+    let absolute = |key: String, name: &str| -> Result<Option<Override>> {
+        let path = base.join(name);
+        if Path::new(name).is_absolute() || !path.exists() {
+            return Ok(None);
+        }
+        let full = std::fs::canonicalize(&path).unwrap_or(path);
+        let quoted = toml::Value::String(full.display().to_string()).to_string();
+        Ok(Some(Override::parse(&format!("{key}={quoted}"))?))
+    };
+    let mut out = Vec::new();
+    if let Some(robot) = table.get("robot").and_then(toml::Value::as_str) {
+        // A built-in name is not a file beside the scenario.
+        out.extend(absolute("robot".into(), robot)?);
+    }
+    let shapes = table
+        .get("drawing")
+        .and_then(|d| d.get("shapes"))
+        .and_then(toml::Value::as_array);
+    for (i, shape) in shapes.into_iter().flatten().enumerate() {
+        if let Some(file) = shape.get("file").and_then(toml::Value::as_str) {
+            out.extend(absolute(format!("drawing.shapes[{i}].file"), file)?);
+        }
+    }
+    Ok(out)
 }
 
 /// The fixed overrides, then each searched key at its value.

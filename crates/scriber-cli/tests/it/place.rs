@@ -152,3 +152,40 @@ fn place_refuses_bad_ranges_naming_them() {
     let output = run(scriber().args(["place", &example, "--grid", "400", "--out", "/nonexistent/x"]));
     assert_input_error(&output, &["--grid 400 over 5 keys", "lower --grid"]);
 }
+
+/// `best.toml` is written away from the scenario: the files the scenario names beside it
+/// (a URDF robot, an SVG shape) are written in with absolute paths, so it runs from there.
+#[test]
+fn best_toml_names_the_scenarios_files_by_absolute_paths() {
+    for example in ["ur5-urdf-pen.toml", "whiteboard-ur5e-logo.toml"] {
+        let dir = temp_dir();
+        let out = dir.path().join("place");
+        let output = run(scriber()
+            .arg("place")
+            .arg(path_arg(&examples_dir().join(example)))
+            .args(["--grid", "1", "--starts", "0", "--quiet", "--out"])
+            .arg(&out));
+        assert!(
+            output.status.success(),
+            "{example}: {}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let best = std::fs::read_to_string(out.join("best.toml")).unwrap();
+        let named = ["robot = \"", "file = \""]
+            .iter()
+            .filter_map(|key| best.lines().find(|l| l.starts_with(key)))
+            .collect::<Vec<_>>();
+        assert!(!named.is_empty(), "{best}");
+        for line in named {
+            let path = line.split('"').nth(1).unwrap();
+            if path.contains('.') {
+                assert!(
+                    std::path::Path::new(path).is_absolute() && std::path::Path::new(path).exists(),
+                    "{line}"
+                );
+            }
+        }
+        let (_, status) = draw_headroom(&out.join("best.toml"), &[]);
+        assert!(status <= 1, "{example}: best.toml runs");
+    }
+}
