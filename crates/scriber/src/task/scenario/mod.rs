@@ -170,14 +170,7 @@ impl Scenario {
     /// # Errors
     /// [`Error::Read`] when the file cannot be read, and the errors of [`Scenario::from_str`].
     pub fn load(path: &FsPath) -> Result<Scenario> {
-        let name = path.display().to_string();
-        let text = crate::io::read_text_file(path, "scenario", crate::io::MAX_SCENARIO_BYTES)?;
-        let base = path.parent().unwrap_or(FsPath::new("."));
-        let default_name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        Scenario::from_str(&text, &name, base, &default_name)
+        Scenario::load_with(path, &[])
     }
 
     /// [`Scenario::load`] with `overrides` applied to the file's keys (`--set KEY=VALUE`; see
