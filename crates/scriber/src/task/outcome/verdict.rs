@@ -213,7 +213,8 @@ pub struct Verdict {
     pub feasible: bool,
     /// The joint closest to (or furthest past) its rating; `None` without ratings.
     pub limiting_joint: Option<LimitingJoint>,
-    /// The joint closest to (or furthest past) its speed limit; `None` without limits.
+    /// The joint closest to (or furthest past) its speed limit; `None` without limits or
+    /// when no joint moved.
     pub limiting_speed: Option<LimitingSpeed>,
     /// The earliest violation of each kind that occurred, in [`ViolationKind::ALL`]'s order.
     pub first_violations: Vec<Violation>,
@@ -269,7 +270,9 @@ impl Verdict {
             .fold(None, |best: Option<LimitingSpeed>, j| match best {
                 Some(b) if b.share >= j.share => Some(b),
                 _ => Some(j),
-            });
+            })
+            // No joint moved (a summary with no sample): no speed limits anything.
+            .filter(|j| j.share > 0.0);
         let first_violations: Vec<Violation> = ViolationKind::ALL
             .iter()
             .filter_map(|&kind| {
