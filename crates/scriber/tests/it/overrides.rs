@@ -197,6 +197,13 @@ fn placement_keys_move_the_wall_about_its_point() {
         message.contains("wall.yaw_deg: moves the wall about wall.point: give wall.point"),
         "{message}"
     );
+    // Turned to face away from the base: the placement key is blamed, not wall.normal.
+    let message = error(&original, &["wall.yaw_deg=180"]);
+    assert!(
+        message.starts_with("--set wall.yaw_deg=180: wall.yaw_deg: with the placement keys")
+            && message.contains("the wall faces away from the robot"),
+        "{message}"
+    );
     let message = error(&original, &["wall.tilt_deg=400"]);
     assert!(
         message.contains("wall.tilt_deg: must be a finite number from -360 to 360 deg"),

@@ -25,7 +25,25 @@ pub(super) fn start_and_wall(
     notes: &mut Vec<String>,
 ) -> Result<(Vec<f64>, Wall, PenStart)> {
     let first_point = strokes[0][0].start();
+    let placement = placement_key(wall);
     let wall = &placed_wall(wall)?;
+    // A wall the placement keys turned away from the base or moved into it: their fault.
+    let wall_faces_base = |model: &Model, w: &Wall, point_given: bool| {
+        wall_faces_base(model, w, point_given).map_err(|e| match (e, placement) {
+            (Error::InvalidScenario { problem, .. }, Some(key)) => {
+                // The finding without its advice for a hand-written normal or point.
+                let finding = problem.rsplit_once(": ").map_or(problem.as_str(), |(finding, _)| finding);
+                invalid(
+                    key,
+                    format!(
+                        "with the placement keys (wall.tilt_deg, wall.yaw_deg, wall.distance) applied, {finding}: \
+                         turn or move the wall less"
+                    ),
+                )
+            }
+            (e, _) => e,
+        })
+    };
     if let Some(point) = wall.point {
         for x in point {
             in_range(
@@ -275,21 +293,27 @@ pub(super) fn pen_start_on_wall(
     Ok(PenStart::At(at))
 }
 
+/// The first placement key the file's wall sets, if any.
+fn placement_key(wall: &WallFile) -> Option<&'static str> {
+    if wall.distance.is_some() {
+        Some("wall.distance")
+    } else if wall.yaw_deg.is_some() {
+        Some("wall.yaw_deg")
+    } else if wall.tilt_deg.is_some() {
+        Some("wall.tilt_deg")
+    } else {
+        None
+    }
+}
+
 /// The wall of the file with its placement keys applied, about `wall.point`: `tilt_deg` leans
 /// the top back, away from the arm, about the wall's horizontal axis (`up x normal`);
 /// `yaw_deg` turns it about the base's vertical (z), counter-clockwise seen from above; then
 /// `distance` moves it along its (turned) normal, which points out of the wall towards the
 /// arm: a positive distance brings the wall closer. Tilt and yaw commute taken this way.
 pub(super) fn placed_wall(wall: &WallFile) -> Result<WallFile> {
-    if wall.distance.is_none() && wall.yaw_deg.is_none() && wall.tilt_deg.is_none() {
+    let Some(key) = placement_key(wall) else {
         return Ok(wall.clone());
-    }
-    let key = if wall.distance.is_some() {
-        "wall.distance"
-    } else if wall.yaw_deg.is_some() {
-        "wall.yaw_deg"
-    } else {
-        "wall.tilt_deg"
     };
     let point = wall.point.ok_or_else(|| {
         invalid(
