@@ -167,9 +167,13 @@ pub struct DrawArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct SweepArgs {
+    #[command(subcommand)]
+    pub action: Option<SweepAction>,
     /// Scenario file (TOML).
-    pub scenario: PathBuf,
+    #[arg(required = true)]
+    pub scenario: Option<PathBuf>,
     /// A key to vary, as `--set` names it: `KEY=START:STOP:COUNT` (COUNT evenly spaced values
     /// from START to STOP, both included) or `KEY=v1,v2,...` (each value as `--set` types it).
     /// Repeatable: every combination runs, the first --vary varying slowest.
@@ -200,10 +204,36 @@ pub struct SweepArgs {
     /// Print nothing but warnings and errors (no progress bar).
     #[arg(long, short)]
     pub quiet: bool,
+    /// Run only the I-th of N equal slices of the grid (1 <= I <= N), for a cluster: each
+    /// shard's folder holds its rows and a shard.json, and `scriber sweep merge` joins the
+    /// folders into the files the whole sweep writes.
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum SweepAction {
+    /// Join the folders of a sharded sweep (`--shard I/N`, every I once) into exactly the files
+    /// the unsharded sweep writes.
+    Merge(MergeArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shards' output folders, in any order.
+    #[arg(required = true, value_name = "DIR")]
+    pub shards: Vec<PathBuf>,
+    /// Output folder for the joined sweep.csv, sweep.jsonl and heatmap (replaced as a whole).
+    #[arg(long, default_value = "scriber-sweep")]
+    pub out: PathBuf,
+    /// Print nothing but warnings and errors.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// What colours a sweep's heatmap.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum HeatmapColor {
     /// The limiting joint's share of its rated torque (`limiting_share`).
     Share,

@@ -36,8 +36,12 @@ pub const HEATMAP_SVG: &str = "heatmap.svg";
 /// The heatmap, as a picture.
 pub const HEATMAP_PNG: &str = "heatmap.png";
 
-/// Every name a sweep writes; anything else in its output folder is the user's.
-pub const SWEEP_ALL: [&str; 4] = [SWEEP_CSV, SWEEP_JSONL, HEATMAP_SVG, HEATMAP_PNG];
+/// What a shard of a sweep (`--shard I/N`) ran: the grid, the scenario and its slice.
+pub const SHARD_JSON: &str = "shard.json";
+
+/// Every name a sweep writes, sharded or not; anything else in its output folder is the
+/// user's.
+pub const SWEEP_ALL: [&str; 5] = [SWEEP_CSV, SWEEP_JSONL, HEATMAP_SVG, HEATMAP_PNG, SHARD_JSON];
 
 /// The best placement found by `scriber place`, as a runnable scenario.
 pub const PLACE_BEST: &str = "best.toml";

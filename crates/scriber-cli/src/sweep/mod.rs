@@ -13,6 +13,7 @@
 mod heatmap;
 mod rows;
 mod run;
+mod shard;
 
 use anyhow::{bail, Result};
 use scriber::limits::{MAX_SWEEP_RUNS, MAX_SWEEP_VALUES};

@@ -4,6 +4,7 @@
 use super::Grid;
 use crate::output::names;
 use anyhow::{Context, Result};
+use scriber::task::summary::ViolationKind;
 use std::io::Write;
 use std::path::Path;
 
@@ -72,10 +73,103 @@ fn json_number(v: Option<f64>) -> serde_json::Value {
 }
 
 /// A `--vary` value as JSON: the number it reads as, or its text.
-fn json_value(text: &str) -> serde_json::Value {
+pub(super) fn json_value(text: &str) -> serde_json::Value {
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() => json_number(Some(v)),
         _ => serde_json::Value::String(text.to_string()),
+    }
+}
+
+impl Row {
+    /// Row `index` as `sweep.csv` wrote it (`record`, the varied keys' values first, `keys` of
+    /// them) with its verdict lines from `sweep.jsonl`: every number read back to the bit, so
+    /// writing the row again gives the same bytes. `Err` names the column that does not read.
+    pub fn from_record(
+        index: usize,
+        record: &csv::StringRecord,
+        keys: usize,
+        lines: Vec<String>,
+    ) -> std::result::Result<Row, String> {
+        if record.len() != keys + COLUMNS.len() {
+            return Err(format!(
+                "{} columns, expected {}",
+                record.len(),
+                keys + COLUMNS.len()
+            ));
+        }
+        let field = |name: &str| {
+            let k = COLUMNS.iter().position(|c| *c == name).expect("a column");
+            &record[keys + k]
+        };
+        let float = |name: &str| -> std::result::Result<Option<f64>, String> {
+            match field(name) {
+                "" => Ok(None),
+                text => text
+                    .parse::<f64>()
+                    .map(Some)
+                    .map_err(|_| format!("{name} `{}` is not a number", scriber::limits::echo(text))),
+            }
+        };
+        let required = |name: &str| float(name)?.ok_or_else(|| format!("{name} is empty"));
+        let whole = |name: &str| -> std::result::Result<Option<usize>, String> {
+            match field(name) {
+                "" => Ok(None),
+                text => text
+                    .parse::<usize>()
+                    .map(Some)
+                    .map_err(|_| format!("{name} `{}` is not a whole number", scriber::limits::echo(text))),
+            }
+        };
+        let outcome = match field("feasible") {
+            "" => Err(field("error").to_string()),
+            feasible => {
+                let feasible = match feasible {
+                    "true" => true,
+                    "false" => false,
+                    other => {
+                        return Err(format!(
+                            "feasible `{}` is not true or false",
+                            scriber::limits::echo(other)
+                        ))
+                    }
+                };
+                let first_violation = match field("first_violation") {
+                    "" => None,
+                    key => Some(
+                        ViolationKind::ALL
+                            .into_iter()
+                            .find(|k| k.key() == key)
+                            .ok_or_else(|| {
+                                format!(
+                                    "first_violation `{}` is no kind of violation",
+                                    scriber::limits::echo(key)
+                                )
+                            })?
+                            .key(),
+                    ),
+                };
+                Ok(Metrics {
+                    feasible,
+                    first_violation,
+                    limiting_joint: whole("limiting_joint")?,
+                    limiting_share: float("limiting_share")?,
+                    force_headroom_n: float("force_headroom_n")?,
+                    headroom_joint: whole("headroom_joint")?,
+                    min_link_wall_clearance_m: float("min_link_wall_clearance_m")?,
+                    max_tracking_error_m: required("max_tracking_error_m")?,
+                    min_manipulability: required("min_manipulability")?,
+                    limiting_speed_share: float("limiting_speed_share")?,
+                    duration_s: required("duration_s")?,
+                })
+            }
+        };
+        Ok(Row {
+            index,
+            outcome,
+            lines,
+            build_seconds: required("build_seconds")?,
+            simulate_seconds: required("simulate_seconds")?,
+        })
     }
 }
 

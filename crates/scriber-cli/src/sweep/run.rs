@@ -9,8 +9,9 @@
 
 use super::heatmap::{Heatmap, MAX_HEATMAP_CELLS};
 use super::rows::{Metrics, Row, Writer};
+use super::shard::{Manifest, Shard};
 use super::Grid;
-use crate::cli::SweepArgs;
+use crate::cli::{HeatmapColor, SweepAction, SweepArgs};
 use crate::output::names;
 use crate::output::run::DrawRun;
 use crate::output::set::OutputSet;
@@ -18,7 +19,7 @@ use anyhow::{Context, Result};
 use scriber::task::scenario::{Override, Scenario};
 use scriber::task::simulate::simulate;
 use std::collections::BTreeMap;
-use std::ops::ControlFlow;
+use std::ops::{ControlFlow, Range};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -122,10 +123,10 @@ fn metrics(run: &DrawRun) -> Metrics {
     }
 }
 
-/// Runs `run_one` for every index below `runs` on `jobs` threads and hands the rows to
+/// Runs `run_one` for every index of `runs` on `jobs` threads and hands the rows to
 /// `consume` in index order. The first error of `consume` stops the runs and is returned.
 fn run_all(
-    runs: usize,
+    runs: Range<usize>,
     jobs: usize,
     run_one: impl Fn(usize) -> Row + Sync,
     mut consume: impl FnMut(Row) -> Result<()>,
@@ -135,7 +136,8 @@ fn run_all(
         .thread_name(|i| format!("scriber-sweep-{i}"))
         .build()
         .context("cannot start the worker threads")?;
-    let next = AtomicUsize::new(0);
+    let (start, end) = (runs.start, runs.end);
+    let next = AtomicUsize::new(start);
     let stop = AtomicBool::new(false);
     // How many rows are written, for the workers' window.
     let written = (Mutex::new(0usize), Condvar::new());
@@ -148,13 +150,13 @@ fn run_all(
                     let sender = sender.clone();
                     s.spawn(move |_| loop {
                         let index = next.fetch_add(1, Ordering::Relaxed);
-                        if index >= runs {
+                        if index >= end {
                             break;
                         }
                         {
                             let (count, changed) = written;
                             let mut count = count.lock().unwrap_or_else(|p| p.into_inner());
-                            while index >= *count + REORDER_WINDOW && !stop.load(Ordering::Relaxed) {
+                            while index - start >= *count + REORDER_WINDOW && !stop.load(Ordering::Relaxed) {
                                 count = changed.wait(count).unwrap_or_else(|p| p.into_inner());
                             }
                         }
@@ -167,7 +169,7 @@ fn run_all(
             });
         });
         let mut pending: BTreeMap<usize, Row> = BTreeMap::new();
-        let mut want = 0;
+        let mut want = start;
         let mut result = Ok(());
         'rows: for row in receiver.iter() {
             pending.insert(row.index, row);
@@ -178,7 +180,7 @@ fn run_all(
                 }
                 want += 1;
                 let (count, changed) = written;
-                *count.lock().unwrap_or_else(|p| p.into_inner()) = want;
+                *count.lock().unwrap_or_else(|p| p.into_inner()) = want - start;
                 changed.notify_all();
             }
         }
@@ -189,6 +191,13 @@ fn run_all(
             changed.notify_all();
         }
         drop(receiver);
+        if result.is_ok() && want != end {
+            result = Err(anyhow::anyhow!(
+                "internal error (a bug in scriber, please report it): the sweep wrote {} of its {} rows",
+                want - start,
+                end - start
+            ));
+        }
         result
     })
 }
@@ -197,8 +206,11 @@ fn run_all(
 /// share, then to the earlier run.
 #[derive(Default)]
 struct Best {
-    best: Option<(usize, f64, f64)>,
+    best: Option<BestRun>,
 }
+
+/// A sweep's best run: its index, its force headroom (`-inf` for none) and its limiting share.
+pub(super) type BestRun = (usize, f64, f64);
 
 impl Best {
     /// The ordering key of a feasible run: headroom (none is the least), share (none is 0).
@@ -235,25 +247,140 @@ fn shell_word(text: &str) -> String {
     }
 }
 
-/// `scriber sweep`: checks the arguments and the grid, runs every cell, writes the rows (and
-/// the heatmap) into a staging folder swapped in at the end, prints the count of feasible
-/// runs and the best one.
+/// The heatmap a sweep of `grid` draws: of its first two keys, unless `--no-plots`, or the
+/// grid has one key, or the two make too many cells (said on stderr unless `quiet`).
+pub(super) fn heatmap_for(grid: &Grid, plots: bool, color: HeatmapColor, quiet: bool) -> Option<Heatmap> {
+    if grid.axes.len() < 2 || !plots {
+        return None;
+    }
+    let cells = Heatmap::cells_of(grid);
+    if cells <= MAX_HEATMAP_CELLS {
+        return Some(Heatmap::new(grid, color));
+    }
+    if !quiet {
+        eprintln!(
+            "note: no heatmap: the first two varied keys make {cells} cells, more than the {MAX_HEATMAP_CELLS} a heatmap draws"
+        );
+    }
+    None
+}
+
+/// Where a sweep's rows go, in grid order: both files, the counts, the best run and the
+/// heatmap. `scriber sweep` and `scriber sweep merge` write through the same one, so a merged
+/// sweep is the sweep.
+pub(super) struct Collector<'a> {
+    writer: Writer<'a>,
+    heatmap: Option<Heatmap>,
+    best: Best,
+    /// Rows taken.
+    pub rows: usize,
+    pub feasible: usize,
+    /// Rows of runs that could not be built or simulated.
+    pub failed: usize,
+    pub simulate_seconds: f64,
+}
+
+impl<'a> Collector<'a> {
+    /// Creates `sweep.csv` and `sweep.jsonl` in `dir`.
+    pub fn new(dir: &Path, grid: &'a Grid, heatmap: Option<Heatmap>) -> Result<Self> {
+        Ok(Collector {
+            writer: Writer::create(dir, grid)?,
+            heatmap,
+            best: Best::default(),
+            rows: 0,
+            feasible: 0,
+            failed: 0,
+            simulate_seconds: 0.0,
+        })
+    }
+
+    /// Takes the next row.
+    pub fn add(&mut self, row: &Row) -> Result<()> {
+        self.writer.write(row)?;
+        match &row.outcome {
+            Ok(m) if m.feasible => self.feasible += 1,
+            Ok(_) => {}
+            Err(_) => self.failed += 1,
+        }
+        self.rows += 1;
+        self.simulate_seconds += row.simulate_seconds;
+        self.best.add(row);
+        if let Some(h) = &mut self.heatmap {
+            h.add(row);
+        }
+        Ok(())
+    }
+
+    /// Flushes the files and draws the heatmap into `dir`; the names written, and the best
+    /// run: its index, headroom and share.
+    pub fn finish(self, dir: &Path, out: &Path) -> Result<(Vec<String>, Option<BestRun>)> {
+        self.writer.finish()?;
+        let mut written = vec![names::SWEEP_CSV.to_string(), names::SWEEP_JSONL.to_string()];
+        if let Some(h) = &self.heatmap {
+            h.write(
+                &dir.join(names::HEATMAP_SVG),
+                &dir.join(names::HEATMAP_PNG),
+                self.best.best.map(|b| b.0),
+            )
+            .with_context(|| format!("cannot write the heatmap into {}", out.display()))?;
+            written.push("heatmap.svg/png".into());
+        }
+        Ok((written, self.best.best))
+    }
+}
+
+/// The lines after a sweep (or a merge): the best run, and the `scriber draw` that repeats it.
+pub(super) fn print_best(best: Option<BestRun>, grid: &Grid, scenario: &str, set: &[String]) {
+    match best {
+        Some((index, headroom, share)) => {
+            let headroom = if headroom == f64::NEG_INFINITY {
+                "none".to_string()
+            } else {
+                format!("{headroom:.1} N")
+            };
+            println!(
+                "best: run {} ({}): force headroom {headroom}, limiting share {:.1}%",
+                index + 1,
+                grid.settings(index).join(", "),
+                share * 100.0
+            );
+            let mut line = format!("  scriber draw {}", shell_word(scenario));
+            for s in set.iter().cloned().chain(grid.settings(index)) {
+                line.push_str(&format!(" --set {}", shell_word(&s)));
+            }
+            println!("{line}");
+        }
+        None => println!("best: no run is feasible"),
+    }
+}
+
+/// `scriber sweep`: checks the arguments and the grid, runs every cell (or the shard's),
+/// writes the rows (and the heatmap) into a staging folder swapped in at the end, prints the
+/// count of feasible runs and the best one.
 pub fn run(args: &SweepArgs) -> Result<ExitCode> {
+    if let Some(SweepAction::Merge(merge)) = &args.action {
+        return super::shard::merge(merge);
+    }
+    let scenario_path = args
+        .scenario
+        .as_ref()
+        .context("sweep: expected a scenario file")?;
     let set = args
         .set
         .iter()
         .map(|o| Override::parse(o))
         .collect::<scriber::error::Result<Vec<_>>>()?;
     let grid = Grid::from_args(&args.vary)?;
+    let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     // The file with the --set overrides must read as a scenario file: a missing file, a
     // syntax error or an unknown key is bad input, not a failed run. Its values may still be
     // refused (a gain too high for the file's step) when a varied key makes them right.
     if let Err(e @ (scriber::error::Error::Read(_) | scriber::error::Error::Toml(_))) =
-        Scenario::load_with(&args.scenario, &set)
+        Scenario::load_with(scenario_path, &set)
     {
         return Err(e.into());
     }
-    let path = &args.scenario;
+    let path = scenario_path;
     let plan = Plan {
         text: scriber::io::read_text_file(path, "scenario", scriber::io::MAX_SCENARIO_BYTES)?,
         source_name: path.display().to_string(),
@@ -267,31 +394,27 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     };
     check_keys(&plan)?;
     let grid = &plan.grid;
+    let runs = match shard {
+        Some(shard) => shard.runs(grid.runs),
+        None => 0..grid.runs,
+    };
     let jobs = match args.jobs {
         Some(n) => usize::from(n),
         None => std::thread::available_parallelism().map_or(1, usize::from),
     };
     let outputs = OutputSet::begin_for(&args.out, args.quiet, &names::SWEEP_ALL)?;
     let dir = outputs.dir().to_path_buf();
-    let mut writer = Writer::create(&dir, grid)?;
-    let mut heatmap = None;
-    if grid.axes.len() >= 2 && !args.no_plots {
-        let cells = Heatmap::cells_of(grid);
-        if cells <= MAX_HEATMAP_CELLS {
-            heatmap = Some(Heatmap::new(grid, args.color));
-        } else if !args.quiet {
-            eprintln!(
-                "note: no heatmap: the first two varied keys make {cells} cells, more than the {MAX_HEATMAP_CELLS} a heatmap draws"
-            );
-        }
-    }
-    let mut best = Best::default();
-    let (mut feasible, mut failed) = (0usize, 0usize);
+    // A shard's heatmap would show a slice; the merge draws the whole one.
+    let heatmap = match shard {
+        Some(_) => None,
+        None => heatmap_for(grid, !args.no_plots, args.color, args.quiet),
+    };
+    let mut collector = Collector::new(&dir, grid, heatmap)?;
     let progress = if args.quiet {
         indicatif::ProgressBar::hidden()
     } else {
         // indicatif draws nothing when standard error is not a terminal.
-        let bar = indicatif::ProgressBar::new(grid.runs as u64);
+        let bar = indicatif::ProgressBar::new(runs.len() as u64);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
             "{msg} [{bar:40}] {pos}/{len} runs, {elapsed} elapsed, {eta} left",
         ) {
@@ -301,80 +424,60 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
         bar
     };
     let started = Instant::now();
-    let mut simulate_total = 0.0;
     run_all(
-        grid.runs,
+        runs.clone(),
         jobs,
         |i| plan.run_one(i),
         |row| {
-            writer.write(&row)?;
-            match &row.outcome {
-                Ok(m) if m.feasible => feasible += 1,
-                Ok(_) => {}
-                Err(_) => failed += 1,
-            }
-            simulate_total += row.simulate_seconds;
-            best.add(&row);
-            if let Some(h) = &mut heatmap {
-                h.add(&row);
-            }
+            collector.add(&row)?;
             progress.inc(1);
             Ok(())
         },
     )?;
     progress.finish_and_clear();
-    writer.finish()?;
-    let wall = started.elapsed().as_secs_f64();
-    let mut written = vec![names::SWEEP_CSV.to_string(), names::SWEEP_JSONL.to_string()];
-    if let Some(h) = &heatmap {
-        h.write(
-            &dir.join(names::HEATMAP_SVG),
-            &dir.join(names::HEATMAP_PNG),
-            best.best.map(|b| b.0),
-        )
-        .with_context(|| format!("cannot write the heatmap into {}", args.out.display()))?;
-        written.push("heatmap.svg/png".into());
+    let (feasible, failed, simulate_total) =
+        (collector.feasible, collector.failed, collector.simulate_seconds);
+    let (mut written, best) = collector.finish(&dir, &args.out)?;
+    if let Some(shard) = shard {
+        let manifest = Manifest::new(
+            &plan.text,
+            &plan.source_name,
+            &args.set,
+            &args.vary,
+            shard,
+            grid,
+            args,
+        );
+        manifest.write(&dir.join(names::SHARD_JSON))?;
+        written.push(names::SHARD_JSON.to_string());
     }
+    let wall = started.elapsed().as_secs_f64();
     outputs.commit()?;
-    if failed == grid.runs {
+    if failed == runs.len() && !runs.is_empty() {
         eprintln!(
             "warning: none of the {} runs could be built or simulated: see the error column of {}",
-            grid.runs,
+            runs.len(),
             args.out.join(names::SWEEP_CSV).display()
         );
     }
     if args.quiet {
         return Ok(ExitCode::SUCCESS);
     }
+    let of_shard = match shard {
+        Some(shard) => format!(
+            " (shard {shard} of the grid's {}: runs {} to {})",
+            grid.runs,
+            runs.start + 1,
+            runs.end
+        ),
+        None => String::new(),
+    };
     println!(
-        "{} runs on {jobs} job(s) in {wall:.2} s ({simulate_total:.2} s simulating): {feasible} feasible, {} not feasible, {failed} could not be built or simulated",
-        grid.runs,
-        grid.runs - feasible - failed
+        "{} runs{of_shard} on {jobs} job(s) in {wall:.2} s ({simulate_total:.2} s simulating): {feasible} feasible, {} not feasible, {failed} could not be built or simulated",
+        runs.len(),
+        runs.len() - feasible - failed
     );
-    match best.best {
-        Some((index, headroom, share)) => {
-            let headroom = if headroom == f64::NEG_INFINITY {
-                "none".to_string()
-            } else {
-                format!("{headroom:.1} N")
-            };
-            println!(
-                "best: run {} ({}): force headroom {headroom}, limiting share {:.1}%",
-                index + 1,
-                grid.settings(index).join(", "),
-                share * 100.0
-            );
-            let mut line = format!(
-                "  scriber draw {}",
-                shell_word(&args.scenario.display().to_string())
-            );
-            for s in args.set.iter().cloned().chain(grid.settings(index)) {
-                line.push_str(&format!(" --set {}", shell_word(&s)));
-            }
-            println!("{line}");
-        }
-        None => println!("best: no run is feasible"),
-    }
+    print_best(best, grid, &scenario_path.display().to_string(), &args.set);
     println!("wrote {} ({})", args.out.display(), written.join(", "));
     Ok(ExitCode::SUCCESS)
 }
@@ -421,24 +524,25 @@ mod tests {
 
     /// Rows come out in index order although the first finishes last, and while it runs the
     /// other worker starts no run more than the window ahead: the reorder buffer stays small
-    /// whatever the number of runs.
+    /// whatever the number of runs. The runs are a shard's, not starting at 0.
     #[test]
     fn rows_come_in_order_and_workers_stay_within_the_window() {
         let runs = 4 * REORDER_WINDOW;
+        let first = 1000;
         let first_done = AtomicBool::new(false);
         let furthest = AtomicUsize::new(0);
         let mut seen = Vec::new();
         run_all(
-            runs,
+            first..first + runs,
             2,
             |i| {
-                if i == 0 {
+                if i == first {
                     // Long enough for the other worker to run to the end of the grid, were it
                     // not held back.
                     std::thread::sleep(std::time::Duration::from_millis(300));
                     first_done.store(true, Ordering::SeqCst);
                 } else if !first_done.load(Ordering::SeqCst) {
-                    furthest.fetch_max(i, Ordering::SeqCst);
+                    furthest.fetch_max(i - first, Ordering::SeqCst);
                 }
                 row(i)
             },
@@ -448,7 +552,7 @@ mod tests {
             },
         )
         .unwrap();
-        assert_eq!(seen, (0..runs).collect::<Vec<_>>());
+        assert_eq!(seen, (first..first + runs).collect::<Vec<_>>());
         let furthest = furthest.load(Ordering::SeqCst);
         assert!(
             furthest < REORDER_WINDOW,
@@ -461,7 +565,7 @@ mod tests {
     fn a_write_error_stops_the_sweep() {
         let started = AtomicUsize::new(0);
         let result = run_all(
-            100_000,
+            0..100_000,
             2,
             |i| {
                 started.fetch_add(1, Ordering::SeqCst);

@@ -427,3 +427,151 @@ fn the_best_run_is_the_feasible_one_of_most_headroom() {
         "{printed}"
     );
 }
+
+/// The grid of the shard tests: feasible cells and cells that break a rating, two keys for a
+/// heatmap with its best cell framed.
+const SHARDED: [&str; 10] = [
+    "--set",
+    "solver.method=closed-loop",
+    "--set",
+    "timing.samples_per_segment=40",
+    "--vary",
+    "contact.force=5,400",
+    "--vary",
+    "drawing.shapes[0].center[1]=-0.1,-0.05,0",
+    "--vary",
+    "contact.friction=0,0.3",
+];
+
+/// Runs shard `i`/`n` of [`SHARDED`] into `out`.
+fn shard(out: &Path, i: usize, n: usize, jobs: &str) {
+    let s = format!("{i}/{n}");
+    sweep(
+        out,
+        &[&SHARDED[..], &["--shard", &s, "--jobs", jobs, "--quiet"]].concat(),
+    );
+}
+
+/// Three shards (of 4, 4 and 4 runs; one on two jobs) merged, in any order, are the whole
+/// sweep: the same rows apart from the timings, the same heatmap to the byte, and the merged
+/// CSV is the shards' rows one after the other to the byte (timings included).
+#[test]
+fn shards_merge_into_the_files_of_the_whole_sweep() {
+    let dir = temp_dir();
+    let whole = dir.path().join("whole");
+    sweep(&whole, &[&SHARDED[..], &["--jobs", "1", "--quiet"]].concat());
+    let parts: Vec<_> = (1..=3).map(|i| dir.path().join(format!("part{i}"))).collect();
+    for (i, part) in parts.iter().enumerate() {
+        shard(part, i + 1, 3, if i == 1 { "2" } else { "1" });
+        assert!(part.join("shard.json").is_file() && !part.join("heatmap.png").exists());
+        assert_eq!(Table::parse(&read(&part.join("sweep.csv"))).rows.len(), 4);
+    }
+    let merged = dir.path().join("merged");
+    let output = run(scriber()
+        .args(["sweep", "merge"])
+        .args([&parts[2], &parts[0], &parts[1]])
+        .arg("--out")
+        .arg(&merged));
+    assert_success(&output);
+    let printed = stdout_of(&output);
+    assert!(printed.starts_with("merged 3 shards: 12 runs, "), "{printed}");
+    assert_eq!(without_seconds(&merged), without_seconds(&whole));
+    for name in ["heatmap.svg", "heatmap.png"] {
+        assert!(
+            std::fs::read(merged.join(name)).unwrap() == std::fs::read(whole.join(name)).unwrap(),
+            "{name} differs"
+        );
+    }
+    assert!(!merged.join("shard.json").exists());
+    let mut joined = read(&parts[0].join("sweep.csv"));
+    for part in &parts[1..] {
+        joined.extend(read(&part.join("sweep.csv")).split_inclusive('\n').skip(1));
+    }
+    assert_eq!(read(&merged.join("sweep.csv")), joined);
+    // The whole sweep's best run, as merge prints it.
+    let best_line = |text: &str| text.lines().find(|l| l.starts_with("best: ")).map(str::to_string);
+    let whole_printed = stdout_of(&run(scriber()
+        .arg("sweep")
+        .arg(fixture("tiny.toml"))
+        .args(SHARDED)
+        .arg("--out")
+        .arg(dir.path().join("again"))));
+    assert!(best_line(&printed).is_some_and(|l| l.contains("force headroom")));
+    assert_eq!(best_line(&printed), best_line(&whole_printed));
+}
+
+/// Merge refuses, naming the folder and what is wrong: a shard missing, one given twice,
+/// shards of different sweeps, a folder that is no shard, a shard whose rows were cut or
+/// are another grid's. Nothing is written.
+#[test]
+fn merge_refuses_shards_that_do_not_make_one_sweep() {
+    let dir = temp_dir();
+    let p = |name: &str| dir.path().join(name);
+    shard(&p("a1"), 1, 3, "1");
+    shard(&p("a2"), 2, 3, "1");
+    shard(&p("a3"), 3, 3, "1");
+    sweep(
+        &p("other"),
+        &[
+            &SHARDED[..],
+            &["--set", "contact.friction=0.1", "--shard", "3/3", "--quiet"],
+        ]
+        .concat(),
+    );
+    sweep(&p("plain"), &[&SHARDED[..], &["--quiet"]].concat());
+    let copy = |from: &str, to: &str| {
+        std::fs::create_dir(p(to)).unwrap();
+        for f in ["sweep.csv", "sweep.jsonl", "shard.json"] {
+            std::fs::copy(p(from).join(f), p(to).join(f)).unwrap();
+        }
+    };
+    copy("a3", "cut");
+    let csv = read(&p("cut").join("sweep.csv"));
+    let kept: String = csv.split_inclusive('\n').take(3).collect();
+    std::fs::write(p("cut").join("sweep.csv"), kept).unwrap();
+    copy("a3", "moved");
+    let csv = read(&p("moved").join("sweep.csv")).replacen("\n400,", "\n401,", 1);
+    std::fs::write(p("moved").join("sweep.csv"), csv).unwrap();
+    let out = p("merged");
+    let cases: [(&[&str], &[&str]); 6] = [
+        (&["a1", "a3"], &["1 of the 3 shards missing: 2"]),
+        (&["a1", "a2", "a2", "a3"], &["a2", "are both shard 2/3"]),
+        (
+            &["a1", "a2", "other"],
+            &["other", "shards of different sweeps", "set (the --set arguments)"],
+        ),
+        (&["a1", "a2", "plain"], &["plain", "no shard.json"]),
+        (
+            &["a1", "a2", "cut"],
+            &["cut/sweep.csv", "2 rows, but its shard.json says 4"],
+        ),
+        (
+            &["a1", "a2", "moved"],
+            &["moved/sweep.csv, row 1 (run 9)", "contact.force is not 400"],
+        ),
+    ];
+    for (dirs, needles) in cases {
+        let output = run(scriber()
+            .args(["sweep", "merge"])
+            .args(dirs.iter().map(|d| p(d)))
+            .arg("--out")
+            .arg(&out));
+        assert_input_error(&output, needles);
+        assert!(!out.exists(), "{dirs:?}");
+    }
+    // A bad --shard is refused before any run.
+    for (bad, says) in [
+        ("0/3", "shards count from 1"),
+        ("4/3", "at most N"),
+        ("x", "expected I/N"),
+    ] {
+        let output = run(scriber()
+            .arg("sweep")
+            .arg(fixture("tiny.toml"))
+            .args(SHARDED)
+            .args(["--shard", bad, "--out"])
+            .arg(&out));
+        assert_input_error(&output, &[&format!("--shard {bad}"), says]);
+        assert!(!out.exists());
+    }
+}
