@@ -4,6 +4,7 @@
 //! prints, and picks the exit status (0 success, 1 a `--strict` check failed, 2 bad input or
 //! an I/O failure; see `docs/errors.md`).
 
+mod cell;
 mod cli;
 mod draw;
 mod eval;

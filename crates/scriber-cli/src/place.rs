@@ -8,6 +8,7 @@
 //! draw`) and `candidates.csv` (every placement tried, in the order tried) into `--out`,
 //! replaced as a whole, and prints the five best.
 
+use crate::cell::ScenarioText;
 use crate::cli::{PlaceArgs, PlaceObjective};
 use crate::output::names;
 use crate::output::set::OutputSet;
@@ -17,9 +18,7 @@ use argmin::core::{CostFunction, Executor};
 use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 use scriber::task::scenario::{Override, Scenario};
-use scriber::task::simulate::simulate;
 use scriber::task::verdict::Verdict;
-use std::ops::ControlFlow;
 use std::path::Path;
 use std::process::ExitCode;
 use std::sync::Mutex;
@@ -96,9 +95,7 @@ fn parse_range(text: &str) -> Result<Range> {
 
 /// Everything an evaluation needs, shared by the workers.
 struct Search<'a> {
-    text: &'a str,
-    source: &'a str,
-    base: &'a Path,
+    scenario: &'a ScenarioText,
     fixed: &'a [Override],
     ranges: &'a [Range],
     objective: PlaceObjective,
@@ -127,18 +124,12 @@ impl Search<'_> {
             first_violation: String::new(),
             error: String::new(),
         };
-        let loaded = Scenario::from_str_with(
-            self.text,
-            self.source,
-            self.base,
-            "place",
-            &self.overrides(&values),
-        );
-        let run = loaded.and_then(|s| simulate(&s.task, |_| ControlFlow::Continue(())));
-        match run {
-            Err(e) => candidate.error = e.to_string().replace('\n', " "),
-            Ok(summary) => {
-                let verdict = Verdict::of(&summary);
+        let run = self
+            .scenario
+            .run(&self.overrides(&values), |_, summary, _| Verdict::of(&summary));
+        match run.outcome {
+            Err(e) => candidate.error = e,
+            Ok(verdict) => {
                 candidate.feasible = verdict.feasible;
                 candidate.share = verdict.limiting_joint.as_ref().map(|j| j.share);
                 candidate.headroom = verdict.headroom.and_then(|h| h.force);
@@ -199,15 +190,14 @@ fn grid_points(range: &Range, count: usize) -> Vec<f64> {
 }
 
 pub fn run(args: &PlaceArgs) -> Result<ExitCode> {
-    let source = args.scenario.display().to_string();
-    let text = scriber::io::read_text_file(&args.scenario, "scenario", scriber::io::MAX_SCENARIO_BYTES)?;
-    let base = args.scenario.parent().unwrap_or(Path::new("."));
+    let file = ScenarioText::read(&args.scenario, Some("place"))?;
+    let (text, base) = (&file.text, file.base.as_path());
     let fixed = args
         .set
         .iter()
         .map(|o| Override::parse(o))
         .collect::<scriber::error::Result<Vec<_>>>()?;
-    let scenario = Scenario::from_str_with(&text, &source, base, "place", &fixed)?;
+    let scenario = file.scenario(&fixed)?;
     let ranges = if args.search.is_empty() {
         default_ranges(&scenario)
     } else {
@@ -231,9 +221,7 @@ pub fn run(args: &PlaceArgs) -> Result<ExitCode> {
             )
         })?;
     let search = Search {
-        text: &text,
-        source: &source,
-        base,
+        scenario: &file,
         fixed: &fixed,
         ranges: &ranges,
         objective: args.objective,
@@ -297,8 +285,8 @@ pub fn run(args: &PlaceArgs) -> Result<ExitCode> {
     let best = ranked.first().copied().filter(|c| c.error.is_empty());
     if let Some(best) = best {
         let mut overrides = search_overrides(&fixed, &ranges, &best.values);
-        overrides.extend(absolute_paths(&text, base)?);
-        let best_text = Scenario::overridden_text(&text, &overrides)?;
+        overrides.extend(absolute_paths(text, base)?);
+        let best_text = Scenario::overridden_text(text, &overrides)?;
         write_atomic(&out.join(names::PLACE_BEST), best_text.as_bytes())?;
     }
     outputs.commit()?;

@@ -10,6 +10,7 @@
 //! The grid is checked before the first run: every `--vary` must parse, no key may be varied
 //! twice, and the number of runs is bounded ([`MAX_SWEEP_RUNS`], [`MAX_SWEEP_VALUES`] a key).
 
+mod collect;
 mod heatmap;
 mod rows;
 mod run;

@@ -7,20 +7,19 @@
 //! [`REORDER_WINDOW`] runs ahead of the writer, so the buffer, and the memory, stay the same
 //! whatever the size of the grid (one slow run holds the others back instead).
 
-use super::heatmap::{Heatmap, MAX_HEATMAP_CELLS};
-use super::rows::{Metrics, Row, Writer};
+use super::collect::{heatmap_for, print_best, Collector};
+use super::rows::{Metrics, Row};
 use super::shard::{Manifest, Shard};
 use super::Grid;
-use crate::cli::{HeatmapColor, SweepAction, SweepArgs};
+use crate::cell::ScenarioText;
+use crate::cli::{SweepAction, SweepArgs};
 use crate::output::names;
 use crate::output::run::DrawRun;
 use crate::output::set::OutputSet;
 use anyhow::{Context, Result};
 use scriber::task::scenario::{Override, Scenario};
-use scriber::task::simulate::simulate;
 use std::collections::BTreeMap;
-use std::ops::{ControlFlow, Range};
-use std::path::{Path, PathBuf};
+use std::ops::Range;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{mpsc, Condvar, Mutex};
@@ -32,77 +31,39 @@ pub const REORDER_WINDOW: usize = 256;
 
 /// What every run shares: the scenario's text, read once, the `--set` overrides and the grid.
 struct Plan {
-    text: String,
-    source_name: String,
-    base: PathBuf,
-    default_name: String,
+    scenario: ScenarioText,
     set: Vec<Override>,
     grid: Grid,
 }
 
 impl Plan {
-    /// The scenario of run `index`: the text with the `--set` overrides, then the cell's, read
-    /// as [`Scenario::load_with`] reads the file.
-    fn scenario(&self, index: usize) -> scriber::error::Result<Scenario> {
+    /// The overrides of run `index`: the `--set` ones, then the cell's.
+    fn overrides(&self, index: usize) -> Vec<Override> {
         let mut overrides = self.set.clone();
         overrides.extend(self.grid.overrides(index));
-        Scenario::from_str_with(
-            &self.text,
-            &self.source_name,
-            &self.base,
-            &self.default_name,
-            &overrides,
-        )
+        overrides
     }
 
     /// Builds and simulates run `index`; a failure, or a panic, is the row's error.
     fn run_one(&self, index: usize) -> Row {
-        let started = Instant::now();
-        let mut row = Row {
+        let run = self
+            .scenario
+            .run(&self.overrides(index), |scenario, summary, seconds| {
+                let run = DrawRun::new(scenario, summary, seconds);
+                (metrics(&run), run.verdict_lines())
+            });
+        let (outcome, lines) = match run.outcome {
+            Ok((metrics, lines)) => (Ok(metrics), lines),
+            Err(e) => (Err(e), Vec::new()),
+        };
+        Row {
             index,
-            outcome: Err(String::new()),
-            lines: Vec::new(),
-            build_seconds: 0.0,
-            simulate_seconds: 0.0,
-        };
-        let caught = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            let scenario = match self.scenario(index) {
-                Ok(s) => s,
-                Err(e) => {
-                    row.build_seconds = started.elapsed().as_secs_f64();
-                    return Err(error_text(&e));
-                }
-            };
-            row.build_seconds = started.elapsed().as_secs_f64();
-            let simulating = Instant::now();
-            let summary = simulate(&scenario.task, |_| ControlFlow::Continue(()));
-            row.simulate_seconds = simulating.elapsed().as_secs_f64();
-            let summary = summary.map_err(|e| error_text(&e))?;
-            let run = DrawRun::new(&scenario, summary, row.simulate_seconds);
-            row.lines = run.verdict_lines();
-            Ok(metrics(&run))
-        }));
-        row.outcome = match caught {
-            Ok(outcome) => outcome,
-            Err(panic) => {
-                let what = panic
-                    .downcast_ref::<String>()
-                    .map(String::as_str)
-                    .or_else(|| panic.downcast_ref::<&str>().copied())
-                    .unwrap_or("a panic");
-                Err(format!(
-                    "internal error (a bug in scriber, please report it): {what}"
-                ))
-            }
-        };
-        row
+            outcome,
+            lines,
+            build_seconds: run.build_seconds,
+            simulate_seconds: run.simulate_seconds,
+        }
     }
-}
-
-/// An error and its causes on one line.
-fn error_text(e: &scriber::error::Error) -> String {
-    let text = e.to_string();
-    text.lines().map(str::trim).collect::<Vec<_>>().join(" ")
 }
 
 /// The row's numbers, as `summary.json` gives them.
@@ -202,158 +163,6 @@ fn run_all(
     })
 }
 
-/// The best feasible run so far: the largest force headroom, ties to the smaller limiting
-/// share, then to the earlier run.
-#[derive(Default)]
-struct Best {
-    best: Option<BestRun>,
-}
-
-/// A sweep's best run: its index, its force headroom (`-inf` for none) and its limiting share.
-pub(super) type BestRun = (usize, f64, f64);
-
-impl Best {
-    /// The ordering key of a feasible run: headroom (none is the least), share (none is 0).
-    fn key(m: &Metrics) -> (f64, f64) {
-        (
-            m.force_headroom_n.unwrap_or(f64::NEG_INFINITY),
-            m.limiting_share.unwrap_or(0.0),
-        )
-    }
-
-    fn add(&mut self, row: &Row) {
-        let Ok(m) = &row.outcome else { return };
-        if !m.feasible {
-            return;
-        }
-        let (h, s) = Self::key(m);
-        let better = match self.best {
-            None => true,
-            Some((_, bh, bs)) => h > bh || (h == bh && s < bs),
-        };
-        if better {
-            self.best = Some((row.index, h, s));
-        }
-    }
-}
-
-/// `text` as one shell word.
-fn shell_word(text: &str) -> String {
-    let plain = |c: char| c.is_ascii_alphanumeric() || "._-+=/:,@%".contains(c);
-    if !text.is_empty() && text.chars().all(plain) {
-        text.to_string()
-    } else {
-        format!("'{}'", text.replace('\'', "'\\''"))
-    }
-}
-
-/// The heatmap a sweep of `grid` draws: of its first two keys, unless `--no-plots`, or the
-/// grid has one key, or the two make too many cells (said on stderr unless `quiet`).
-pub(super) fn heatmap_for(grid: &Grid, plots: bool, color: HeatmapColor, quiet: bool) -> Option<Heatmap> {
-    if grid.axes.len() < 2 || !plots {
-        return None;
-    }
-    let cells = Heatmap::cells_of(grid);
-    if cells <= MAX_HEATMAP_CELLS {
-        return Some(Heatmap::new(grid, color));
-    }
-    if !quiet {
-        eprintln!(
-            "note: no heatmap: the first two varied keys make {cells} cells, more than the {MAX_HEATMAP_CELLS} a heatmap draws"
-        );
-    }
-    None
-}
-
-/// Where a sweep's rows go, in grid order: both files, the counts, the best run and the
-/// heatmap. `scriber sweep` and `scriber sweep merge` write through the same one, so a merged
-/// sweep is the sweep.
-pub(super) struct Collector<'a> {
-    writer: Writer<'a>,
-    heatmap: Option<Heatmap>,
-    best: Best,
-    /// Rows taken.
-    pub rows: usize,
-    pub feasible: usize,
-    /// Rows of runs that could not be built or simulated.
-    pub failed: usize,
-    pub simulate_seconds: f64,
-}
-
-impl<'a> Collector<'a> {
-    /// Creates `sweep.csv` and `sweep.jsonl` in `dir`.
-    pub fn new(dir: &Path, grid: &'a Grid, heatmap: Option<Heatmap>) -> Result<Self> {
-        Ok(Collector {
-            writer: Writer::create(dir, grid)?,
-            heatmap,
-            best: Best::default(),
-            rows: 0,
-            feasible: 0,
-            failed: 0,
-            simulate_seconds: 0.0,
-        })
-    }
-
-    /// Takes the next row.
-    pub fn add(&mut self, row: &Row) -> Result<()> {
-        self.writer.write(row)?;
-        match &row.outcome {
-            Ok(m) if m.feasible => self.feasible += 1,
-            Ok(_) => {}
-            Err(_) => self.failed += 1,
-        }
-        self.rows += 1;
-        self.simulate_seconds += row.simulate_seconds;
-        self.best.add(row);
-        if let Some(h) = &mut self.heatmap {
-            h.add(row);
-        }
-        Ok(())
-    }
-
-    /// Flushes the files and draws the heatmap into `dir`; the names written, and the best
-    /// run: its index, headroom and share.
-    pub fn finish(self, dir: &Path, out: &Path) -> Result<(Vec<String>, Option<BestRun>)> {
-        self.writer.finish()?;
-        let mut written = vec![names::SWEEP_CSV.to_string(), names::SWEEP_JSONL.to_string()];
-        if let Some(h) = &self.heatmap {
-            h.write(
-                &dir.join(names::HEATMAP_SVG),
-                &dir.join(names::HEATMAP_PNG),
-                self.best.best.map(|b| b.0),
-            )
-            .with_context(|| format!("cannot write the heatmap into {}", out.display()))?;
-            written.push("heatmap.svg/png".into());
-        }
-        Ok((written, self.best.best))
-    }
-}
-
-/// The lines after a sweep (or a merge): the best run, and the `scriber draw` that repeats it.
-pub(super) fn print_best(best: Option<BestRun>, grid: &Grid, scenario: &str, set: &[String]) {
-    match best {
-        Some((index, headroom, share)) => {
-            let headroom = if headroom == f64::NEG_INFINITY {
-                "none".to_string()
-            } else {
-                format!("{headroom:.1} N")
-            };
-            println!(
-                "best: run {} ({}): force headroom {headroom}, limiting share {:.1}%",
-                index + 1,
-                grid.settings(index).join(", "),
-                share * 100.0
-            );
-            let mut line = format!("  scriber draw {}", shell_word(scenario));
-            for s in set.iter().cloned().chain(grid.settings(index)) {
-                line.push_str(&format!(" --set {}", shell_word(&s)));
-            }
-            println!("{line}");
-        }
-        None => println!("best: no run is feasible"),
-    }
-}
-
 /// `scriber sweep`: checks the arguments and the grid, runs every cell (or the shard's),
 /// writes the rows (and the heatmap) into a staging folder swapped in at the end, prints the
 /// count of feasible runs and the best one.
@@ -380,15 +189,8 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     {
         return Err(e.into());
     }
-    let path = scenario_path;
     let plan = Plan {
-        text: scriber::io::read_text_file(path, "scenario", scriber::io::MAX_SCENARIO_BYTES)?,
-        source_name: path.display().to_string(),
-        base: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
-        default_name: path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default(),
+        scenario: ScenarioText::read(scenario_path, None)?,
         set,
         grid,
     };
@@ -440,8 +242,8 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode> {
     let (mut written, best) = collector.finish(&dir, &args.out)?;
     if let Some(shard) = shard {
         let manifest = Manifest::new(
-            &plan.text,
-            &plan.source_name,
+            &plan.scenario.text,
+            &plan.scenario.source_name,
             &args.set,
             &args.vary,
             shard,
@@ -491,13 +293,7 @@ fn check_keys(plan: &Plan) -> Result<()> {
         overrides.push(
             Override::parse(&format!("{}={}", axis.key, axis.values[0])).expect("checked with the grid"),
         );
-        let read = Scenario::from_str_with(
-            &plan.text,
-            &plan.source_name,
-            &plan.base,
-            &plan.default_name,
-            &overrides,
-        );
+        let read = plan.scenario.scenario(&overrides);
         if let Err(e @ scriber::error::Error::Toml(_)) = read {
             return Err(anyhow::Error::new(e).context(format!(
                 "--vary {}: the scenario cannot take this key or this kind of value",

@@ -10,8 +10,8 @@
 //! `--vary` and scriber version) and that every shard is there once, reads the rows back to
 //! the bit and writes them through the sweep's own writer, heatmap included.
 
+use super::collect::{heatmap_for, print_best, Collector};
 use super::rows::{json_value, Row, COLUMNS};
-use super::run::{heatmap_for, print_best, Collector};
 use super::Grid;
 use crate::cli::{HeatmapColor, MergeArgs, SweepArgs};
 use crate::output::names;

@@ -226,6 +226,14 @@ pub struct Verdict {
     pub link_clearance: Option<LinkClearance>,
 }
 
+/// The fold step that keeps the joint of the largest share, the earlier on ties.
+fn largest_share<T>(best: Option<T>, next: T, share: fn(&T) -> f64) -> Option<T> {
+    match best {
+        Some(b) if share(&b) >= share(&next) => Some(b),
+        _ => Some(next),
+    }
+}
+
 impl Verdict {
     /// The verdict of a finished run.
     pub fn of(summary: &Summary) -> Verdict {
@@ -245,10 +253,7 @@ impl Verdict {
                     peak_without_inertia: summary.peaks_without_inertia.get(i).copied().unwrap_or(0.0),
                 })
             })
-            .fold(None, |best: Option<LimitingJoint>, j| match best {
-                Some(b) if b.share >= j.share => Some(b),
-                _ => Some(j),
-            })
+            .fold(None, |best, j| largest_share(best, j, |j| j.share))
             .map(|j| LimitingJoint {
                 in_spike: InSpike::containing(summary, j.at.time),
                 ..j
@@ -267,10 +272,7 @@ impl Verdict {
                     at: peak.at,
                 })
             })
-            .fold(None, |best: Option<LimitingSpeed>, j| match best {
-                Some(b) if b.share >= j.share => Some(b),
-                _ => Some(j),
-            })
+            .fold(None, |best, j| largest_share(best, j, |j| j.share))
             // No joint moved (a summary with no sample): no speed limits anything.
             .filter(|j| j.share > 0.0);
         let first_violations: Vec<Violation> = ViolationKind::ALL
@@ -357,13 +359,12 @@ impl Verdict {
                     "; the path needs timing at least {:.2}x slower to stay within it",
                     (j.share * 100.0).ceil() / 100.0
                 )
-            } else if j.share > 0.0 {
+            } else {
+                // `limiting_speed` has a share above zero.
                 format!(
                     "; the same path timed up to {:.2}x faster stays within it",
                     (100.0 / j.share).floor() / 100.0
                 )
-            } else {
-                String::new()
             };
             push(
                 "limiting speed".to_string(),

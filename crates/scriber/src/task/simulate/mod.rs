@@ -537,12 +537,10 @@ impl Bookkeeping {
         // nearest on either side or on one side): its rates answer to the path's demand over
         // all of them. The node's own demand alone misses an acceleration that ends exactly
         // at it, which its second difference still sees.
-        let demand = slots
-            .iter()
-            .filter(|other| other.index.abs_diff(k) <= 2)
-            .fold((0.0f64, 0.0f64), |(v, a), other| {
-                (v.max(other.demand.0), a.max(other.demand.1))
-            });
+        // A slot holds no sample further than 2 from k, and an unused one zero demand.
+        let demand = slots.iter().fold((0.0f64, 0.0f64), |(v, a), other| {
+            (v.max(other.demand.0), a.max(other.demand.1))
+        });
         self.spikes.add(
             task,
             sample,
