@@ -14,6 +14,7 @@
 //! | sample rate (`rate`, `travel_rate`; per-segment timing: `duration / samples` at least 1/[`MAX_RATE_HZ`] = 10 us) | [`MAX_RATE_HZ`] = 100 kHz | 10x the fastest robot control loops (1-10 kHz) |
 //! | speed (`speed`, `travel_speed`) | [`MAX_SPEED_M_S`] = 10 m/s | the fastest arms move their tool at a few m/s |
 //! | acceleration (`acceleration`, `travel_acceleration`) | [`MAX_ACCELERATION_M_S2`] = 1000 m/s^2 | 100 g, beyond any arm |
+//! | corner blend tolerance (`corner_tolerance`) | [`MAX_CORNER_TOLERANCE_M`] = 0.01 m | a blend that cuts a corner by more than a centimetre redraws the drawing |
 //! | shapes in a drawing | [`MAX_SHAPES`] = 100 000 | a hand-written file has tens |
 //! | strokes of a drawing | [`MAX_STROKES`] = 100 000 | stroke ordering is about linear beyond 2000 strokes, so this stays seconds |
 //! | segments of a drawing (drawn and pen-up) | [`MAX_SEGMENTS`] = 10^6 | each segment takes at least one sample |
@@ -59,6 +60,8 @@ pub const MAX_RATE_HZ: f64 = 100_000.0;
 pub const MAX_SPEED_M_S: f64 = 10.0;
 /// Highest pen acceleration, m/s^2.
 pub const MAX_ACCELERATION_M_S2: f64 = 1000.0;
+/// Largest distance a corner's blend arc may pass from its vertex, m.
+pub const MAX_CORNER_TOLERANCE_M: f64 = 0.01;
 /// Most shapes in a drawing.
 pub const MAX_SHAPES: usize = 100_000;
 /// Most strokes in a drawing.

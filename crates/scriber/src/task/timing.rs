@@ -7,13 +7,23 @@
 //! - **speed** with an acceleration limit: each segment starts and ends at rest with a
 //!   trapezoidal speed profile (triangular when too short to reach the speed), sampled at
 //!   a given rate (the step is shortened so a whole number fits each segment).
+//! - **speed through corners** ([`Timing::Blended`]): the same limits, but the speed
+//!   profile spans each stroke. Where two segments of a stroke meet tangentially (the arcs
+//!   [`crate::task::drawing::blend`] puts at the corners of small turn, or an arc and its
+//!   tangent line) the pen passes at the largest speed both allow; it stops only at the
+//!   stroke's ends and at corners left sharp. An arc of radius `R` caps the speed at
+//!   `sqrt(acceleration * R)` (the centripetal acceleration within the limit). The profile
+//!   is the standard planner's: junction speeds lowered in a forward and a backward pass
+//!   until every segment can change speed between them within the acceleration limit, then
+//!   on each segment speed up, cruise, slow down.
 //!
 //! Pen-up moves (lift, travel, lower) are segments too, timed by the same model at their own
 //! speed ([`TravelTiming`]): per segment, each at constant speed, sampled at the drawing's
 //! mean sample rate unless told otherwise; with a speed profile, each a trapezoid of its own
 //! speed. Per-segment `durations` and `samples` lists count the drawn segments only.
 
-use super::drawing::{Path, Point2};
+use super::drawing::blend::{turn, TANGENT_TURN};
+use super::drawing::{Path, Point2, Segment, CONNECT_TOLERANCE};
 use crate::error::{Error, Result};
 use crate::limits::{self, show, MAX_DURATION_S, MAX_RATE_HZ, MAX_SPEED_M_S, MAX_TOTAL_SAMPLES};
 
@@ -32,6 +42,17 @@ pub enum Timing {
         /// Cruise speed along the path, m/s.
         speed: f64,
         /// Acceleration limit along the path, m/s^2.
+        acceleration: f64,
+        /// Sample rate, Hz.
+        rate: f64,
+    },
+    /// A speed profile that spans each stroke, through its tangent junctions (see the
+    /// module docs); pen-up moves as with [`Timing::Speed`].
+    Blended {
+        /// Cruise speed along the path, m/s.
+        speed: f64,
+        /// Acceleration limit along the path, and of the centripetal acceleration on arcs,
+        /// m/s^2.
         acceleration: f64,
         /// Sample rate, Hz.
         rate: f64,
@@ -61,6 +82,16 @@ enum Law {
         peak: f64,
         acceleration: f64,
         ramp: f64,
+        cruise: f64,
+    },
+    /// From speed `start` up (or straight on) to `peak` in time `up`, cruise for `cruise`,
+    /// down to `end` in the rest of the segment.
+    Profile {
+        start: f64,
+        end: f64,
+        peak: f64,
+        acceleration: f64,
+        up: f64,
         cruise: f64,
     },
 }
@@ -105,7 +136,38 @@ impl SegmentTiming {
                     )
                 }
             }
+            Law::Profile {
+                start,
+                end,
+                peak,
+                acceleration,
+                up,
+                cruise,
+            } => {
+                if t < up {
+                    (
+                        start * t + 0.5 * acceleration * t * t,
+                        start + acceleration * t,
+                        acceleration,
+                    )
+                } else if t <= up + cruise {
+                    let reached = start * up + 0.5 * acceleration * up * up;
+                    (reached + peak * (t - up), peak, 0.0)
+                } else {
+                    let left = (self.duration - t).max(0.0);
+                    (
+                        self.length - (end * left + 0.5 * acceleration * left * left),
+                        end + acceleration * left,
+                        -acceleration,
+                    )
+                }
+            }
         }
+    }
+
+    /// The pen's speed when the segment starts and when it ends, m/s.
+    pub fn end_speeds(&self) -> (f64, f64) {
+        (self.progress(0.0).1, self.progress(self.duration).1)
     }
 
     /// The step length, s.
@@ -321,6 +383,11 @@ impl Timing {
                 speed,
                 acceleration,
                 rate,
+            }
+            | Timing::Blended {
+                speed,
+                acceleration,
+                rate,
             } => {
                 // The acceleration's bound is the scenario's: a library caller may ask for an
                 // (almost) instant ramp.
@@ -339,13 +406,40 @@ impl Timing {
                     f64::MAX,
                     " m/s^2",
                 )?;
-                for segment in &path.segments {
+                let through = matches!(self, Timing::Blended { .. });
+                let junctions = if through {
+                    junction_speeds(path, *speed, *acceleration, travel_speed, travel_acceleration)
+                } else {
+                    vec![0.0; path.segments.len() + 1]
+                };
+                for (k, segment) in path.segments.iter().enumerate() {
                     let length = segment.length();
                     let (speed, acceleration) = if segment.pen_down() {
                         (*speed, *acceleration)
                     } else {
                         (travel_speed, travel_acceleration)
                     };
+                    if through {
+                        let cap = speed_cap(segment, speed, acceleration);
+                        let (duration, law) =
+                            profile(length, junctions[k], junctions[k + 1], cap, acceleration);
+                        let steps = (duration * rate).ceil().max(1.0);
+                        push(
+                            (
+                                if segment.pen_down() {
+                                    "speed"
+                                } else {
+                                    "travel_speed"
+                                },
+                                "rate",
+                            ),
+                            duration,
+                            steps,
+                            length,
+                            law,
+                        )?;
+                        continue;
+                    }
                     let (peak, ramp, cruise) = if length >= speed * speed / acceleration {
                         (
                             speed,
@@ -382,6 +476,87 @@ impl Timing {
         }
         Ok(Schedule { segments })
     }
+}
+
+/// The highest speed on `segment` (m/s) with cruise speed `speed`: on an arc, also the speed
+/// whose centripetal acceleration is `acceleration`.
+fn speed_cap(segment: &Segment, speed: f64, acceleration: f64) -> f64 {
+    match *segment {
+        Segment::Arc { radius, .. } => speed.min((acceleration * radius).sqrt()),
+        _ => speed,
+    }
+}
+
+/// The speed at each junction of `path` (one more than its segments: the start and the end
+/// are at rest): the lower cap of the two segments where they meet tangentially with the pen
+/// down, else zero; then lowered in a forward and a backward pass until each segment can
+/// go from its start speed to its end speed within its acceleration limit.
+fn junction_speeds(
+    path: &Path,
+    speed: f64,
+    acceleration: f64,
+    travel_speed: f64,
+    travel_acceleration: f64,
+) -> Vec<f64> {
+    let segments = &path.segments;
+    let limits = |s: &Segment| {
+        if s.pen_down() {
+            (speed_cap(s, speed, acceleration), acceleration)
+        } else {
+            (
+                speed_cap(s, travel_speed, travel_acceleration),
+                travel_acceleration,
+            )
+        }
+    };
+    let mut v = vec![0.0; segments.len() + 1];
+    for k in 1..segments.len() {
+        let (a, b) = (&segments[k - 1], &segments[k]);
+        if !(a.pen_down() && b.pen_down()) {
+            continue;
+        }
+        let (end, start) = (a.at(a.length()), b.at(0.0));
+        let gap = (end.position[0] - start.position[0]).hypot(end.position[1] - start.position[1]);
+        if gap <= CONNECT_TOLERANCE && turn(end.tangent, start.tangent).abs() <= TANGENT_TURN {
+            v[k] = limits(a).0.min(limits(b).0);
+        }
+    }
+    for k in 0..segments.len() {
+        let reach = (v[k] * v[k] + 2.0 * limits(&segments[k]).1 * segments[k].length()).sqrt();
+        v[k + 1] = v[k + 1].min(reach);
+    }
+    for k in (0..segments.len()).rev() {
+        let reach = (v[k + 1] * v[k + 1] + 2.0 * limits(&segments[k]).1 * segments[k].length()).sqrt();
+        v[k] = v[k].min(reach);
+    }
+    v
+}
+
+/// The duration and the law of a segment of `length` from speed `start` to speed `end` (which
+/// the junction passes made reachable), at most `cap`, with `acceleration`.
+fn profile(length: f64, start: f64, end: f64, cap: f64, acceleration: f64) -> (f64, Law) {
+    let peak = cap
+        .min((acceleration * length + 0.5 * (start * start + end * end)).sqrt())
+        .max(start.max(end));
+    let up = (peak - start) / acceleration;
+    let down = (peak - end) / acceleration;
+    let ramps = (peak * peak - start * start + peak * peak - end * end) / (2.0 * acceleration);
+    let cruise = if peak > 0.0 {
+        (length - ramps).max(0.0) / peak
+    } else {
+        0.0
+    };
+    (
+        up + cruise + down,
+        Law::Profile {
+            start,
+            end,
+            peak,
+            acceleration,
+            up,
+            cruise,
+        },
+    )
 }
 
 /// Ideal wall-coordinate position (m), velocity (m/s) and acceleration (m/s^2) of the pen.
@@ -471,6 +646,171 @@ mod tests {
             let fd = (seg.progress(t + h).0 - seg.progress(t - h).0) / (2.0 * h);
             assert!((fd - seg.progress(t).1).abs() < 1e-9, "t = {t}");
         }
+    }
+
+    fn polygon(sides: usize, radius: f64) -> Path {
+        let shape = crate::task::drawing::Shape::Polygon {
+            center: [0.0, 0.0],
+            radius,
+            sides,
+            start_deg: 0.0,
+        };
+        Path::from_shapes(&[shape], [0.0, 0.0], 1.0).unwrap()
+    }
+
+    fn blended(path: &Path) -> Path {
+        crate::task::drawing::blend::blend_corners(path, &Default::default())
+    }
+
+    const THROUGH: Timing = Timing::Blended {
+        speed: 0.05,
+        acceleration: 0.5,
+        rate: 500.0,
+    };
+
+    /// Checks a schedule's laws against their own definition: on every segment `s` runs from
+    /// 0 to the length, the speed is the derivative of `s` and the acceleration that of the
+    /// speed (central differences), the speed stays within the cruise speed and, on an arc,
+    /// within `sqrt(acceleration * radius)`, `|s''|` within the acceleration; and the speed
+    /// is continuous from one segment to the next.
+    fn assert_consistent(schedule: &Schedule, path: &Path, speed: f64, acceleration: f64) {
+        for (k, (seg, piece)) in schedule.segments.iter().zip(&path.segments).enumerate() {
+            let (s0, _, _) = seg.progress(0.0);
+            let (s1, _, _) = seg.progress(seg.duration);
+            assert!(
+                s0.abs() < 1e-15 && (s1 - seg.length).abs() < 1e-12 * seg.length.max(1e-3),
+                "segment {k}"
+            );
+            let cap = match *piece {
+                Segment::Arc { radius, .. } => speed.min((acceleration * radius).sqrt()),
+                _ => speed,
+            };
+            let h = 1e-7 * seg.duration;
+            for i in 1..50 {
+                let t = seg.duration * i as f64 / 50.0;
+                let (_, sd, sdd) = seg.progress(t);
+                assert!(
+                    sd <= cap * (1.0 + 1e-12) && sd >= -1e-15,
+                    "segment {k} t {t}: {sd} > {cap}"
+                );
+                assert!(sdd.abs() <= acceleration * (1.0 + 1e-12), "segment {k}");
+                let fd = (seg.progress(t + h).0 - seg.progress(t - h).0) / (2.0 * h);
+                assert!((fd - sd).abs() < 1e-6 * speed, "segment {k} t {t}: {fd} vs {sd}");
+            }
+        }
+        for (k, pair) in schedule.segments.windows(2).enumerate() {
+            let (end, start) = (pair[0].end_speeds().1, pair[1].end_speeds().0);
+            assert!((end - start).abs() < 1e-12, "junction {k}: {end} then {start}");
+        }
+    }
+
+    /// A 64-chord circle of 5 cm blended: the pen never stops inside the stroke and runs at
+    /// the cruise speed from its one ramp up to its one ramp down, so the stroke takes exactly
+    /// length / speed + speed / acceleration (a single trapezoid over the whole length), within
+    /// 5% of the polygon's own length / speed plus the ramps; with every segment stopping, it
+    /// takes twice as long.
+    #[test]
+    fn a_64_gon_is_one_trapezoid_through_its_corners() {
+        let polygon = polygon(64, 0.05);
+        let path = blended(&polygon);
+        let schedule = THROUGH.schedule(&path).unwrap();
+        assert_consistent(&schedule, &path, 0.05, 0.5);
+        let expected = path.length() / 0.05 + 0.05 / 0.5;
+        assert!(
+            (schedule.duration() - expected).abs() < 1e-9 * expected,
+            "{} vs {expected}",
+            schedule.duration()
+        );
+        let polygon_time = polygon.length() / 0.05 + 0.05 / 0.5;
+        assert!((schedule.duration() / polygon_time - 1.0).abs() < 0.05);
+        // The ramps (2.5 mm) are longer than the first and last half-sides (2.45 mm): the
+        // first junction is passed at sqrt(2 a L), still speeding up, the others at the speed.
+        let inside: Vec<f64> = schedule.segments[1..].iter().map(|s| s.end_speeds().0).collect();
+        let ramp_end = (2.0 * 0.5 * path.segments[0].length()).sqrt();
+        let n = inside.len();
+        assert!((inside[0] - ramp_end).abs() < 1e-12 && (inside[n - 1] - ramp_end).abs() < 1e-12);
+        assert!(
+            inside[1..n - 1].iter().all(|&v| (v - 0.05).abs() < 1e-12),
+            "{inside:?}"
+        );
+        let stopping = Timing::Speed {
+            speed: 0.05,
+            acceleration: 0.5,
+            rate: 500.0,
+        };
+        let stopped = stopping.schedule(&polygon).unwrap().duration();
+        assert!(stopped > 1.9 * schedule.duration(), "{stopped}");
+    }
+
+    /// A square's corners are sharp: the pen stops at each, and the timing through corners is
+    /// the timing that stops at every segment.
+    #[test]
+    fn a_square_stops_at_its_corners() {
+        let square = polygon(4, 0.05);
+        let path = blended(&square);
+        assert_eq!(path, square);
+        let schedule = THROUGH.schedule(&path).unwrap();
+        assert_consistent(&schedule, &path, 0.05, 0.5);
+        for seg in &schedule.segments {
+            assert_eq!(seg.end_speeds(), (0.0, 0.0));
+        }
+        let stopping = Timing::Speed {
+            speed: 0.05,
+            acceleration: 0.5,
+            rate: 500.0,
+        };
+        let stopped = stopping.schedule(&square).unwrap();
+        assert!((stopped.duration() - schedule.duration()).abs() < 1e-12);
+        assert_eq!(stopped.sample_count(), schedule.sample_count());
+    }
+
+    /// Junction speeds come down where a segment is too short to reach them: a 64-gon of
+    /// 2 mm radius (arcs of 0.2 mm radius cap the speed at 0.01 m/s) and the report's arch
+    /// (tangent arcs and lines, two sharp corners, an arc's cap of 0.158 m/s), both with a
+    /// gentle acceleration that leaves short pieces no room; the laws stay consistent, the
+    /// arch stops at its two corners only, and no junction is faster than its pieces allow.
+    #[test]
+    fn junction_speeds_respect_caps_and_short_pieces() {
+        let arch = crate::task::drawing::Shape::Arch {
+            center: [0.0, -0.05],
+            radius: 0.05,
+            height: Some(0.05),
+        };
+        let arch = Path::from_shapes(&[arch], [0.0, 0.0], 1.0).unwrap();
+        for (path, acceleration) in [
+            (blended(&polygon(64, 0.002)), 0.5),
+            (blended(&arch), 0.02),
+            (arch.clone(), 0.02),
+        ] {
+            let timing = Timing::Blended {
+                speed: 0.05,
+                acceleration,
+                rate: 500.0,
+            };
+            let schedule = timing.schedule(&path).unwrap();
+            assert_consistent(&schedule, &path, 0.05, acceleration);
+        }
+        let schedule = Timing::Blended {
+            speed: 0.05,
+            acceleration: 0.02,
+            rate: 500.0,
+        }
+        .schedule(&arch)
+        .unwrap();
+        let stops = schedule.segments[1..]
+            .iter()
+            .filter(|s| s.end_speeds().0 == 0.0)
+            .count();
+        assert_eq!(
+            stops,
+            2,
+            "{:?}",
+            schedule
+                .segments
+                .iter()
+                .map(|s| s.end_speeds())
+                .collect::<Vec<_>>()
+        );
     }
 
     #[test]

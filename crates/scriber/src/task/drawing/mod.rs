@@ -13,6 +13,7 @@
 //! - [`shape`]: [`Shape`], the scenario's `[[drawing.shapes]]`, and its strokes.
 //! - [`path`]: [`Path`], the placed strokes joined by [`PenUpMoves`].
 //! - [`order`]: stroke order (nearest neighbour, 2-opt, Or-opt).
+//! - [`blend`]: corners of small turn rounded by tangent arcs, for motion through them.
 //! - [`fill`]: hatching and spiral passes that fill a closed outline, kept half a pen
 //!   width inside it (the `fill` shape, and an `svg` shape's `fill`).
 //! - [`svg`] and [`text`]: strokes from an SVG file and from text in a single-stroke font.
@@ -20,6 +21,7 @@
 //!
 //! Points are [`crate::math::Point2`] (wall coordinates, m), re-exported here.
 
+pub mod blend;
 pub mod fill;
 pub mod order;
 pub mod path;

@@ -85,6 +85,9 @@ pub(super) struct TimingFile {
     pub(super) travel_speed: Option<f64>,
     pub(super) travel_acceleration: Option<f64>,
     pub(super) travel_rate: Option<f64>,
+    pub(super) corners: Option<String>,
+    pub(super) corner_tolerance: Option<f64>,
+    pub(super) corner_max_turn_deg: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]

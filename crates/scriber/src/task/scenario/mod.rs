@@ -53,6 +53,9 @@
 //! # acceleration = 0.05              # m/s^2 and
 //! # rate = 100.0                     # Hz; pen-up moves: travel_speed (default speed) and
 //! # travel_acceleration = 0.05       # m/s^2 (default acceleration)
+//! # corners = "blend"                # speed timing only: through corners of small turn
+//! # corner_tolerance = 0.0001        # m the blend arc may pass from a vertex
+//! # corner_max_turn_deg = 45.0       # sharper corners stop (default "stop": every one)
 //!
 //! [contact]
 //! force = 5.0                        # N into the wall
@@ -294,6 +297,7 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
     let (start, wall, pen_start) =
         start::start_and_wall(&model, &file.start, &file.wall, &strokes, &mut notes)?;
     let path = drawing::drawing_path(&file.drawing, strokes, pen_start)?;
+    let path = timing::traced_path(&file.timing, path)?;
     let placement = if file.wall.point.is_some() {
         WallPlacement::Given
     } else {

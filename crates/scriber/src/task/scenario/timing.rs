@@ -1,11 +1,71 @@
-//! The `[timing]` section: per-segment durations and samples, or a speed profile.
+//! The `[timing]` section: per-segment durations and samples, or a speed profile, which
+//! may run through the corners of small turn (`corners = "blend"`).
 
 use super::check::*;
 use super::file::*;
 use crate::error::{Error, Result};
 use crate::limits;
+use crate::task::drawing::blend::{blend_corners, CornerBlend};
 use crate::task::drawing::Path;
 use crate::task::timing::{Schedule, Timing, TravelTiming};
+
+/// How the pen takes corners (`timing.corners`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Corners {
+    /// Every segment starts and ends at rest (the default: old files keep their timing).
+    Stop,
+    /// Corners of small turn blended, the speed profile through them.
+    Blend,
+}
+
+/// The corner blend `t` asks for, checked: `None` for `corners = "stop"` (or none given).
+fn corner_blend(t: &TimingFile) -> Result<Option<CornerBlend>> {
+    let corners = choice(
+        "timing.corners",
+        t.corners.as_deref(),
+        Corners::Stop,
+        &[(Corners::Stop, "stop"), (Corners::Blend, "blend")],
+    )?;
+    if corners == Corners::Stop {
+        for (field, given) in [
+            ("timing.corner_tolerance", t.corner_tolerance.is_some()),
+            ("timing.corner_max_turn_deg", t.corner_max_turn_deg.is_some()),
+        ] {
+            if given {
+                return Err(invalid(field, "applies to corners = \"blend\" only"));
+            }
+        }
+        return Ok(None);
+    }
+    if t.speed.is_none() {
+        return Err(invalid(
+            "timing.corners",
+            "\"blend\" needs speed timing (speed, acceleration, rate): per-segment durations time each segment on its own",
+        ));
+    }
+    let mut blend = CornerBlend::default();
+    if let Some(tolerance) = t.corner_tolerance {
+        blend.tolerance = positive_at_most(
+            "timing.corner_tolerance",
+            tolerance,
+            limits::MAX_CORNER_TOLERANCE_M,
+            " m",
+        )?;
+    }
+    if let Some(turn) = t.corner_max_turn_deg {
+        blend.max_turn = positive_at_most("timing.corner_max_turn_deg", turn, 179.0, " deg")?.to_radians();
+    }
+    Ok(Some(blend))
+}
+
+/// The path as the timing traces it: with `corners = "blend"`, its corners of small turn
+/// blended ([`blend_corners`]).
+pub(super) fn traced_path(t: &TimingFile, path: Path) -> Result<Path> {
+    Ok(match corner_blend(t)? {
+        Some(blend) => blend_corners(&path, &blend),
+        None => path,
+    })
+}
 
 pub(super) fn timing(t: &TimingFile, path: &Path) -> Result<Schedule> {
     let per_segment = t.segment_duration.is_some()
@@ -66,14 +126,26 @@ pub(super) fn timing(t: &TimingFile, path: &Path) -> Result<Schedule> {
         ));
     }
     let timing = if by_speed {
-        Timing::Speed {
-            speed: t
-                .speed
-                .ok_or_else(|| invalid("timing.speed", "is needed with acceleration and rate"))?,
-            acceleration: t.acceleration.unwrap_or(f64::INFINITY).min(1e12),
-            rate: t.rate.unwrap_or(100.0),
+        let speed = t
+            .speed
+            .ok_or_else(|| invalid("timing.speed", "is needed with acceleration and rate"))?;
+        let acceleration = t.acceleration.unwrap_or(f64::INFINITY).min(1e12);
+        let rate = t.rate.unwrap_or(100.0);
+        if corner_blend(t)?.is_some() {
+            Timing::Blended {
+                speed,
+                acceleration,
+                rate,
+            }
+        } else {
+            Timing::Speed {
+                speed,
+                acceleration,
+                rate,
+            }
         }
     } else {
+        corner_blend(t)?;
         Timing::PerSegment {
             durations: t
                 .durations
