@@ -4,6 +4,7 @@
 mod dh_conventions;
 mod reference;
 mod robot_file;
+mod urdf_edges;
 mod urdf_loader;
 mod urdf_reference;
 mod urdf_refusals;
