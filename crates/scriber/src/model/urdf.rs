@@ -607,10 +607,20 @@ mod tests {
     /// bit, and every entry is -1, 0 or 1 (so the fixed placements keep exact zeros).
     #[test]
     fn principal_axes_rotate_exactly() {
-        for axis in [Vec3::x(), -Vec3::x(), Vec3::y(), -Vec3::y(), Vec3::z(), -Vec3::z()] {
+        for axis in [
+            Vec3::x(),
+            -Vec3::x(),
+            Vec3::y(),
+            -Vec3::y(),
+            Vec3::z(),
+            -Vec3::z(),
+        ] {
             let r = z_onto(&axis);
             assert_eq!(r * Vec3::z(), axis, "{axis:?}");
-            assert!(r.iter().all(|&v| v == 0.0 || v == 1.0 || v == -1.0), "{axis:?}: {r}");
+            assert!(
+                r.iter().all(|&v| v == 0.0 || v == 1.0 || v == -1.0),
+                "{axis:?}: {r}"
+            );
             assert_eq!(r.transpose() * r, Mat3::identity(), "{axis:?}");
         }
     }

@@ -440,17 +440,7 @@ impl Timing {
                         )?;
                         continue;
                     }
-                    let (peak, ramp, cruise) = if length >= speed * speed / acceleration {
-                        (
-                            speed,
-                            speed / acceleration,
-                            (length - speed * speed / acceleration) / speed,
-                        )
-                    } else {
-                        let peak = (length * acceleration).sqrt();
-                        (peak, peak / acceleration, 0.0)
-                    };
-                    let duration = 2.0 * ramp + cruise;
+                    let (duration, law) = trapezoid(length, speed, acceleration);
                     let steps = (duration * rate).ceil().max(1.0);
                     push(
                         (
@@ -464,12 +454,7 @@ impl Timing {
                         duration,
                         steps,
                         length,
-                        Law::Trapezoid {
-                            peak,
-                            acceleration,
-                            ramp,
-                            cruise,
-                        },
+                        law,
                     )?;
                 }
             }
@@ -532,9 +517,38 @@ fn junction_speeds(
     v
 }
 
+/// The duration and the law of a segment of `length` from rest to rest, at most `speed`,
+/// with `acceleration`: a trapezoid, or a triangle when too short to reach the speed.
+fn trapezoid(length: f64, speed: f64, acceleration: f64) -> (f64, Law) {
+    let (peak, ramp, cruise) = if length >= speed * speed / acceleration {
+        (
+            speed,
+            speed / acceleration,
+            (length - speed * speed / acceleration) / speed,
+        )
+    } else {
+        let peak = (length * acceleration).sqrt();
+        (peak, peak / acceleration, 0.0)
+    };
+    (
+        2.0 * ramp + cruise,
+        Law::Trapezoid {
+            peak,
+            acceleration,
+            ramp,
+            cruise,
+        },
+    )
+}
+
 /// The duration and the law of a segment of `length` from speed `start` to speed `end` (which
-/// the junction passes made reachable), at most `cap`, with `acceleration`.
+/// the junction passes made reachable), at most `cap`, with `acceleration`. From rest to rest
+/// it is [`trapezoid`]'s, to the bit: a stroke whose every corner stops is timed as
+/// [`Timing::Speed`] times it.
 fn profile(length: f64, start: f64, end: f64, cap: f64, acceleration: f64) -> (f64, Law) {
+    if start == 0.0 && end == 0.0 {
+        return trapezoid(length, cap, acceleration);
+    }
     let peak = cap
         .min((acceleration * length + 0.5 * (start * start + end * end)).sqrt())
         .max(start.max(end));
@@ -743,7 +757,7 @@ mod tests {
     }
 
     /// A square's corners are sharp: the pen stops at each, and the timing through corners is
-    /// the timing that stops at every segment.
+    /// the timing that stops at every segment, to the bit.
     #[test]
     fn a_square_stops_at_its_corners() {
         let square = polygon(4, 0.05);
@@ -759,9 +773,7 @@ mod tests {
             acceleration: 0.5,
             rate: 500.0,
         };
-        let stopped = stopping.schedule(&square).unwrap();
-        assert!((stopped.duration() - schedule.duration()).abs() < 1e-12);
-        assert_eq!(stopped.sample_count(), schedule.sample_count());
+        assert_eq!(stopping.schedule(&square).unwrap(), schedule);
     }
 
     /// Junction speeds come down where a segment is too short to reach them: a 64-gon of

@@ -53,7 +53,10 @@ fn joint_ranges_read_at_their_edges() {
         ("1", "-1", "must not exceed"),
     ] {
         let e = range(lower, upper).unwrap_err().to_string();
-        assert!(e.contains("joint `j2`") && e.contains(says), "[{lower}, {upper}]: {e}");
+        assert!(
+            e.contains("joint `j2`") && e.contains(says),
+            "[{lower}, {upper}]: {e}"
+        );
     }
 }
 
@@ -79,13 +82,21 @@ fn ratings_of_zero_or_infinity_are_none() {
 /// in the file's joints.
 #[test]
 fn a_model_error_names_the_movable_joint_behind_a_fixed_one() {
-    let e = load(&arm(PLAIN, r#"lower="-2" upper="2" effort="10" velocity="5000""#, "l3"))
-        .unwrap_err()
-        .to_string();
+    let e = load(&arm(
+        PLAIN,
+        r#"lower="-2" upper="2" effort="10" velocity="5000""#,
+        "l3",
+    ))
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("joint `j2`"), "{e}");
-    let e = load(&arm(r#"lower="-2" upper="2" effort="10" velocity="5000""#, PLAIN, "l3"))
-        .unwrap_err()
-        .to_string();
+    let e = load(&arm(
+        r#"lower="-2" upper="2" effort="10" velocity="5000""#,
+        PLAIN,
+        "l3",
+    ))
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("joint `j1`"), "{e}");
 }
 
@@ -96,14 +107,24 @@ fn the_chain_numbers_the_movable_joints() {
     let model = load(&arm(PLAIN, PLAIN, "l3")).unwrap();
     let (root, steps) = model.chain().expect("a URDF model has a chain");
     assert_eq!(root, "base");
-    let listed: Vec<(&str, Option<usize>)> = steps.iter().map(|s| (s.joint.as_str(), s.model_joint)).collect();
-    assert_eq!(listed, [("j1", Some(1)), ("jf", None), ("j2", Some(2)), ("tip_joint", None)]);
+    let listed: Vec<(&str, Option<usize>)> =
+        steps.iter().map(|s| (s.joint.as_str(), s.model_joint)).collect();
+    assert_eq!(
+        listed,
+        [
+            ("j1", Some(1)),
+            ("jf", None),
+            ("j2", Some(2)),
+            ("tip_joint", None)
+        ]
+    );
 }
 
 /// A duplicate link is named, and so is a link the root cannot reach.
 #[test]
 fn errors_name_the_duplicate_and_the_unreachable_link() {
-    let twice = arm(PLAIN, PLAIN, "l3").replace(r#"<link name="tip"/>"#, r#"<link name="tip"/><link name="l2"/>"#);
+    let twice =
+        arm(PLAIN, PLAIN, "l3").replace(r#"<link name="tip"/>"#, r#"<link name="tip"/><link name="l2"/>"#);
     let e = load(&twice).unwrap_err().to_string();
     assert!(e.contains("link `l2`") && e.contains("defined twice"), "{e}");
     // l4 and l5 hang from each other: neither is reached from the root.
@@ -115,7 +136,10 @@ fn errors_name_the_duplicate_and_the_unreachable_link() {
 </robot>"#,
     );
     let e = load(&cycle).unwrap_err().to_string();
-    assert!((e.contains("link `l4`") || e.contains("link `l5`")) && e.contains("cycle"), "{e}");
+    assert!(
+        (e.contains("link `l4`") || e.contains("link `l5`")) && e.contains("cycle"),
+        "{e}"
+    );
 }
 
 /// The gripper note comes when the chain's last movable joint, or the link it moves, is
@@ -124,12 +148,19 @@ fn errors_name_the_duplicate_and_the_unreachable_link() {
 fn a_finger_link_at_the_end_of_the_chain_is_pointed_out() {
     let model = load(&arm(PLAIN, PLAIN, "left_finger")).unwrap();
     assert!(
-        model.notes().iter().any(|n| n.contains("moves a gripper") && n.contains("tip = \"l2\"")),
+        model
+            .notes()
+            .iter()
+            .any(|n| n.contains("moves a gripper") && n.contains("tip = \"l2\"")),
         "{:?}",
         model.notes()
     );
     let model = load(&arm(PLAIN, PLAIN, "l3")).unwrap();
-    assert!(!model.notes().iter().any(|n| n.contains("gripper")), "{:?}", model.notes());
+    assert!(
+        !model.notes().iter().any(|n| n.contains("gripper")),
+        "{:?}",
+        model.notes()
+    );
 }
 
 /// A URDF with an XML declaration and a document type declaration loads (ROS tools write
