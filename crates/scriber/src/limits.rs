@@ -44,6 +44,7 @@
 //! | gravity | up to [`MAX_GRAVITY_M_S2`] = 100 m/s^2 | 10 g |
 //! | joint limits (positions) | `abs` up to [`MAX_JOINT_VALUE`] | as joint values |
 //! | speed limits | up to [`MAX_JOINT_SPEED`] = 1000 rad/s (or m/s) | motors spin at most a few hundred rad/s |
+//! | acceleration limits | up to [`MAX_JOINT_ACCELERATION`] = 10^5 rad/s^2 (or m/s^2) | a few hundred rad/s^2 is fast for an arm joint |
 //! | rated torques | up to [`MAX_TORQUE_N_M`] = 10^7 N m (or N) | the largest arms' joints carry 10^5 N m |
 //! | runs of a `scriber sweep` (the product of its `--vary` counts) | [`MAX_SWEEP_RUNS`] = 10^6 | a million runs of the default scenario take days on a workstation |
 //! | values of one `--vary` key | [`MAX_SWEEP_VALUES`] = 10 000 | a heatmap has a few hundred pixels a side |
@@ -124,6 +125,8 @@ pub const MAX_INERTIA_KG_M2: f64 = 1e12;
 pub const MAX_GRAVITY_M_S2: f64 = 100.0;
 /// Largest joint speed limit, rad/s or m/s.
 pub const MAX_JOINT_SPEED: f64 = 1000.0;
+/// Highest joint acceleration limit, rad/s^2 (or m/s^2).
+pub const MAX_JOINT_ACCELERATION: f64 = 1e5;
 /// Largest rated joint torque, N m (or force, N).
 pub const MAX_TORQUE_N_M: f64 = 1e7;
 /// Most runs of one `scriber sweep`: the product of its `--vary` counts.

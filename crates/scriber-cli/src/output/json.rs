@@ -35,6 +35,12 @@ pub struct SummaryJson<'a> {
     speed_peak: Vec<PeakJson>,
     /// `|speed_peak| / speed_limit`.
     speed_utilisation: Vec<Option<f64>>,
+    /// Acceleration limit a joint (rad/s^2 or m/s^2; `null`: none known).
+    acceleration_limit: &'a [Option<f64>],
+    /// Each joint's largest `|qdd|`, signed, and when.
+    acceleration_peak: Vec<PeakJson>,
+    /// `|acceleration_peak| / acceleration_limit`.
+    acceleration_utilisation: Vec<Option<f64>>,
     joint_limit_margin: Vec<Option<f64>>,
     tracking: TrackingJson,
     singularity: SingularityJson,
@@ -88,6 +94,16 @@ impl<'a> SummaryJson<'a> {
                 })
                 .collect(),
             speed_utilisation: summary.speed_utilisation(),
+            acceleration_limit: &summary.acceleration_limits,
+            acceleration_peak: summary
+                .acceleration_peaks
+                .iter()
+                .map(|p| PeakJson {
+                    value: p.value,
+                    at: WhenJson::new(&p.at),
+                })
+                .collect(),
+            acceleration_utilisation: summary.acceleration_utilisation(),
             joint_limit_margin: joint_limit_margins(&task.model, summary),
             tracking: TrackingJson {
                 max_error: summary.max_tracking_error,
@@ -262,6 +278,7 @@ struct VerdictJson {
     feasible: bool,
     limiting_joint: Option<LimitingJointJson>,
     limiting_speed: Option<LimitingSpeedJson>,
+    limiting_acceleration: Option<LimitingSpeedJson>,
     first_violations: FirstViolations,
     force_headroom: Option<HeadroomJson>,
     force_headroom_per_joint: Vec<JointHeadroomJson>,
@@ -288,6 +305,15 @@ impl VerdictJson {
                 spike: j.in_spike,
             }),
             limiting_speed: verdict.limiting_speed.map(|j| LimitingSpeedJson {
+                joint: j.joint,
+                peak: j.peak,
+                limit: j.limit,
+                share: j.share,
+                time_s: j.at.time,
+                segment: j.at.segment,
+                stroke: j.at.stroke,
+            }),
+            limiting_acceleration: verdict.limiting_acceleration.map(|j| LimitingSpeedJson {
                 joint: j.joint,
                 peak: j.peak,
                 limit: j.limit,

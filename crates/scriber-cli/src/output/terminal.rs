@@ -71,6 +71,26 @@ pub fn print_summary(run: &DrawRun) {
         );
     }
     println!();
+    if summary.acceleration_limits.iter().any(Option::is_some) {
+        println!(
+            "{:>5} {:>10} {:>10} {:>8} {:>6}",
+            "joint", "peak |qdd|", "at t (s)", "limit", "use"
+        );
+        let usage = summary.acceleration_utilisation();
+        for (i, joint) in task.model.joints().iter().enumerate() {
+            let peak = &summary.acceleration_peaks[i];
+            println!(
+                "{:>5} {:>10.4} {:>10.3} {:>8} {:>6}  {}^2",
+                i + 1,
+                peak.value.abs(),
+                peak.at.time,
+                summary.acceleration_limits[i].map_or("-".into(), |l| format!("{l:.3}")),
+                usage[i].map_or("-".into(), |u| format!("{:.1}%", u * 100.0)),
+                joint.kind.speed_unit()
+            );
+        }
+        println!();
+    }
     let closure = if summary.closed_path {
         format!("shape closure {:.4} mm", summary.closure_error * 1e3)
     } else {

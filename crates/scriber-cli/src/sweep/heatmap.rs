@@ -196,6 +196,7 @@ fn letter(kind: Option<ViolationKind>) -> &'static str {
     match kind {
         Some(ViolationKind::PositionLimit) => "L",
         Some(ViolationKind::VelocityLimit) => "V",
+        Some(ViolationKind::AccelerationLimit) => "A",
         Some(ViolationKind::RatedTorque) => "T",
         Some(ViolationKind::Tracking) => "P",
         Some(ViolationKind::Reach) => "R",

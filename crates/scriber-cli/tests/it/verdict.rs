@@ -427,3 +427,97 @@ fn an_out_of_reach_drawing_names_the_key_that_put_it_there() {
         stderr_of(&run.output)
     );
 }
+
+/// The Panda example's acceleration limits (its `[limits]`, Franka's published values): each
+/// joint's `acceleration_peak` in summary.json is the largest `|qdd|` of trajectory.csv, at
+/// its time; the use is the peak over the limit; the verdict names the joint of the largest
+/// use, the terminal prints it with the sqrt(1 / share) speed-up, and the headline says no
+/// acceleration limit was broken.
+#[test]
+fn acceleration_use_is_the_csv_peak_over_the_scenario_limit() {
+    let run = draw_run(&[
+        &path_arg(&crate::common::examples_dir().join("whiteboard-panda.toml")),
+        "--no-plots",
+    ]);
+    assert_success(&run.output);
+    let limits = [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0];
+    let summary = run.summary();
+    assert_eq!(numbers(&summary["acceleration_limit"]), limits);
+    let table = run.table();
+    let time = table.column("time_s");
+    let mut shares = Vec::new();
+    for (j, limit) in limits.iter().enumerate() {
+        let column = format!("qdd{}_rad_s2", j + 1);
+        // The first row of the largest |qdd| (the first two rows share the start's stencil).
+        let (row, peak) =
+            (0..table.rows.len())
+                .map(|r| (r, table.value(r, &column)))
+                .fold(
+                    (0, 0.0f64),
+                    |best, (r, v)| if v.abs() > best.1.abs() { (r, v) } else { best },
+                );
+        let json = &summary["acceleration_peak"][j];
+        let value = json["value"].as_f64().unwrap();
+        assert!(close(value, peak, 1e-15), "joint {}: {value} vs {peak}", j + 1);
+        let at: f64 = table.rows[row][time].parse().unwrap();
+        assert!(
+            close(json["time_s"].as_f64().unwrap(), at, 1e-12),
+            "joint {}",
+            j + 1
+        );
+        let share = numbers(&summary["acceleration_utilisation"])[j];
+        assert!(close(share, peak.abs() / limit, 1e-14), "joint {}", j + 1);
+        shares.push(share);
+    }
+    let most = (0..7).max_by(|&a, &b| shares[a].total_cmp(&shares[b])).unwrap();
+    let limiting = &summary["verdict"]["limiting_acceleration"];
+    assert_eq!(limiting["joint"].as_u64(), Some(most as u64 + 1));
+    assert_eq!(limiting["share"].as_f64(), Some(shares[most]));
+    let stdout = stdout_of(&run.output);
+    let faster = (100.0 / shares[most].sqrt()).floor() / 100.0;
+    let line = format!(
+        "limiting acceleration: joint {} at {:.1}% of its acceleration limit",
+        most + 1,
+        shares[most] * 100.0
+    );
+    assert!(stdout.contains(&line), "{line}\n{stdout}");
+    assert!(
+        stdout.contains(&format!("timed up to {faster:.2}x faster")),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("no joint limit, speed, acceleration, rating"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("joint peak |qdd|   at t (s)    limit    use"),
+        "{stdout}"
+    );
+}
+
+/// An acceleration the arm cannot make, asked of the pen (8 m/s^2 on the Panda's drawing),
+/// is caught by the joint acceleration limits it breaks: the run is not feasible, its first
+/// violation is an acceleration, and `--strict` exits 1.
+#[test]
+fn an_unreasonable_pen_acceleration_breaks_joint_acceleration_limits() {
+    let run = draw_run(&[
+        &path_arg(&crate::common::examples_dir().join("whiteboard-panda.toml")),
+        "--no-plots",
+        "--no-csv",
+        "--strict",
+        "--set",
+        "timing.acceleration=8",
+        "--set",
+        "timing.speed=0.5",
+    ]);
+    assert_eq!(run.output.status.code(), Some(1), "{}", stderr_of(&run.output));
+    let summary = run.summary();
+    assert_eq!(summary["verdict"]["feasible"], serde_json::Value::Bool(false));
+    let first = &summary["verdict"]["first_violations"];
+    assert!(first.get("acceleration").is_some(), "{first}");
+    assert!(
+        stdout_of(&run.output).contains("acceleration"),
+        "{}",
+        stdout_of(&run.output)
+    );
+}

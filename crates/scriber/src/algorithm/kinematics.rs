@@ -141,6 +141,7 @@ pub(crate) mod tests {
             joint_from_link: Transform::from_xyz_rpy(link_xyz, link_rpy),
             limits: None,
             max_velocity: None,
+            max_acceleration: None,
             max_torque: None,
         };
         let joints = vec![

@@ -69,6 +69,9 @@ pub struct DhJoint {
     /// Velocity limit, rad/s or m/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_velocity: Option<f64>,
+    /// Acceleration limit, rad/s^2 or m/s^2.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_acceleration: Option<f64>,
     /// Rated (maximum continuous) torque, N m (N for prismatic).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_torque: Option<f64>,

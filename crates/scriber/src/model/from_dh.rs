@@ -73,6 +73,7 @@ impl DhRobot {
                 joint_from_link,
                 limits: row.limits,
                 max_velocity: row.max_velocity,
+                max_acceleration: row.max_acceleration,
                 max_torque: row.max_torque,
             });
             bodies.push(in_link.transformed(&joint_from_link));

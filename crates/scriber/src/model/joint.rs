@@ -56,6 +56,9 @@ pub struct Joint {
     pub limits: Option<[f64; 2]>,
     /// Velocity limit, rad/s or m/s.
     pub max_velocity: Option<f64>,
+    /// Acceleration limit, rad/s^2 or m/s^2 (robot files and scenarios give it; a URDF has
+    /// none).
+    pub max_acceleration: Option<f64>,
     /// Rated (maximum continuous) torque, N m (N for prismatic joints).
     pub max_torque: Option<f64>,
 }

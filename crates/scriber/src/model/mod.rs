@@ -267,6 +267,14 @@ impl Model {
                     ));
                 }
             }
+            if let Some(v) = joint.max_acceleration {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(bad(
+                        "max_acceleration",
+                        format!("must be a finite number > 0, got {}", crate::limits::show(v)),
+                    ));
+                }
+            }
             if let Some(t) = joint.max_torque {
                 if !(t.is_finite() && t > 0.0) {
                     return Err(bad(
@@ -348,6 +356,36 @@ impl Model {
             });
         }
         self.link_radii = radii.iter().map(|&r| Some(r)).collect();
+        Ok(self)
+    }
+
+    /// Sets every joint's acceleration limit (one a joint, rad/s^2 or m/s^2), replacing the
+    /// robot file's; `field` names the values in errors.
+    ///
+    /// # Errors
+    /// [`Error::Dimension`] for the wrong count, [`Error::InvalidModel`] for a limit that is
+    /// not a finite number > 0 and at most [`crate::limits::MAX_JOINT_ACCELERATION`].
+    pub fn with_acceleration_limits(mut self, limits: &[f64], field: &str) -> Result<Model> {
+        self.check_dimension(field, limits)?;
+        let largest = crate::limits::MAX_JOINT_ACCELERATION;
+        if let Some((k, bad)) = limits
+            .iter()
+            .enumerate()
+            .find(|(_, a)| !(a.is_finite() && **a > 0.0 && **a <= largest))
+        {
+            return Err(Error::InvalidModel {
+                field: "max_acceleration",
+                problem: format!(
+                    "({field}[{k}]) must be a finite number > 0 and at most {} rad/s^2 (m/s^2 for a \
+                     prismatic joint), got {}",
+                    crate::limits::show(largest),
+                    crate::limits::show(*bad)
+                ),
+            });
+        }
+        for (joint, &limit) in self.joints.iter_mut().zip(limits) {
+            joint.max_acceleration = Some(limit);
+        }
         Ok(self)
     }
 

@@ -5,8 +5,8 @@
 use super::joint::Joint;
 use crate::error::{Error, Result};
 use crate::limits::{
-    show, MAX_GRAVITY_M_S2, MAX_INERTIA_KG_M2, MAX_JOINT_SPEED, MAX_JOINT_VALUE, MAX_MASS_KG,
-    MAX_ROBOT_LENGTH_M, MAX_TORQUE_N_M,
+    show, MAX_GRAVITY_M_S2, MAX_INERTIA_KG_M2, MAX_JOINT_ACCELERATION, MAX_JOINT_SPEED, MAX_JOINT_VALUE,
+    MAX_MASS_KG, MAX_ROBOT_LENGTH_M, MAX_TORQUE_N_M,
 };
 use crate::math::Vec3;
 use crate::spatial::{Inertial, Transform};
@@ -101,6 +101,17 @@ pub(super) fn check(
                     ),
                 ));
             }
+        }
+        if let Some(v) = joint.max_acceleration.filter(|v| *v > MAX_JOINT_ACCELERATION) {
+            return Err(bad(
+                "max_acceleration",
+                format!(
+                    "must be at most {} {}/s^2, got {}",
+                    show(MAX_JOINT_ACCELERATION),
+                    joint.kind.position_unit(),
+                    show(v)
+                ),
+            ));
         }
         if let Some(v) = joint.max_velocity.filter(|v| *v > MAX_JOINT_SPEED) {
             return Err(bad(

@@ -19,7 +19,8 @@
 //! com = [0.0, -0.02, 0.0]            # m, link frame i
 //! inertia = [0.001, 0.001, 0.001, 0.0, 0.0, 0.0]   # kg m^2 [ixx, iyy, izz, ixy, ixz, iyz]
 //! limits = [-6.283, 6.283]           # optional, rad or m
-//! max_velocity = 3.14                # optional
+//! max_velocity = 3.14                # optional, rad/s (m/s for prismatic)
+//! max_acceleration = 15.0            # optional, rad/s^2 (m/s^2)
 //! max_torque = 56.0                  # optional, N m (N for prismatic)
 //! [tool]                             # optional
 //! xyz = [0.0, 0.0, 0.045]

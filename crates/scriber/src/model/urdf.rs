@@ -444,6 +444,8 @@ impl Compiler<'_> {
                 joint_from_link: Transform::identity(),
                 limits,
                 max_velocity,
+                // A URDF's <limit> has no acceleration.
+                max_acceleration: None,
                 max_torque,
             });
         }

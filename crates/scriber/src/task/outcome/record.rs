@@ -60,6 +60,17 @@ impl Summary {
                     self.record(ViolationKind::VelocityLimit, i + 1, when, sample.qd[i], limit);
                 }
             }
+            if let Some(limit) = joint.max_acceleration {
+                if sample.qdd[i].abs() > limit {
+                    self.record(
+                        ViolationKind::AccelerationLimit,
+                        i + 1,
+                        when,
+                        sample.qdd[i],
+                        limit,
+                    );
+                }
+            }
             if let Some(limit) = joint.max_torque {
                 if sample.tau[i].abs() > limit {
                     self.record(ViolationKind::RatedTorque, i + 1, when, sample.tau[i], limit);
@@ -87,6 +98,11 @@ impl Summary {
         for (peak, &qd) in self.speed_peaks.iter_mut().zip(sample.qd) {
             if qd.abs() > peak.value.abs() || self.samples == 0 {
                 *peak = Peak { value: qd, at: when };
+            }
+        }
+        for (peak, &qdd) in self.acceleration_peaks.iter_mut().zip(sample.qdd) {
+            if qdd.abs() > peak.value.abs() || self.samples == 0 {
+                *peak = Peak { value: qdd, at: when };
             }
         }
         for (i, peak) in self.peaks_without_inertia.iter_mut().enumerate() {

@@ -184,6 +184,8 @@ pub struct Summary {
     pub rated: Vec<Option<f64>>,
     /// Speed limit a joint, rad/s (m/s), where known.
     pub speed_limits: Vec<Option<f64>>,
+    /// Acceleration limit a joint, rad/s^2 (m/s^2), where known.
+    pub acceleration_limits: Vec<Option<f64>>,
     /// Largest distance between the pen and the ideal path, m, and when.
     pub max_tracking_error: f64,
     /// Time of the largest tracking error, s.
@@ -226,6 +228,8 @@ pub struct Summary {
     pub torque_peaks: Vec<Peak>,
     /// The largest `|qd|` of each joint and when it happened.
     pub speed_peaks: Vec<Peak>,
+    /// The largest `|qdd|` of each joint and when it happened.
+    pub acceleration_peaks: Vec<Peak>,
     /// The largest `|tau - tau_inertial|` of each joint (gravity and contact alone): what
     /// the peak would be without inertial torques, so the verdict can tell a peak the
     /// dynamics set from one the drawing sets.
@@ -256,6 +260,7 @@ impl Summary {
             velocity: JointStats::new(n),
             rated: model.rated_torques(),
             speed_limits: model.joints().iter().map(|j| j.max_velocity).collect(),
+            acceleration_limits: model.joints().iter().map(|j| j.max_acceleration).collect(),
             max_tracking_error: 0.0,
             max_tracking_error_time: 0.0,
             max_wall_distance: 0.0,
@@ -275,6 +280,7 @@ impl Summary {
             warnings: Vec::new(),
             torque_peaks: vec![Peak::default(); n],
             speed_peaks: vec![Peak::default(); n],
+            acceleration_peaks: vec![Peak::default(); n],
             peaks_without_inertia: vec![0.0; n],
             headroom: model
                 .rated_torques()
@@ -351,6 +357,15 @@ impl Summary {
         self.speed_peaks
             .iter()
             .zip(&self.speed_limits)
+            .map(|(p, limit)| limit.map(|limit| p.value.abs() / limit))
+            .collect()
+    }
+
+    /// Peak acceleration as a fraction of the acceleration limit.
+    pub fn acceleration_utilisation(&self) -> Vec<Option<f64>> {
+        self.acceleration_peaks
+            .iter()
+            .zip(&self.acceleration_limits)
             .map(|(p, limit)| limit.map(|limit| p.value.abs() / limit))
             .collect()
     }

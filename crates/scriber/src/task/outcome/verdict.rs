@@ -156,6 +156,10 @@ impl LimitingJoint {
 /// accelerations times `k^2`, durations over `k`, as many samples) visits the same joint
 /// positions with every joint speed `k` times larger, which brings this joint to its limit
 /// and keeps the others within theirs (exactly for the open-loop solvers).
+///
+/// The verdict's `limiting_acceleration` is one too, of accelerations against acceleration
+/// limits (rad/s^2, m/s^2): those scale with `k^2`, so the same path timed
+/// `sqrt(1 / share)` times faster brings that joint to its limit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LimitingSpeed {
     /// 1-based joint.
@@ -216,6 +220,9 @@ pub struct Verdict {
     /// The joint closest to (or furthest past) its speed limit; `None` without limits or
     /// when no joint moved.
     pub limiting_speed: Option<LimitingSpeed>,
+    /// The joint closest to (or furthest past) its acceleration limit; `None` without
+    /// acceleration limits or when no joint accelerated.
+    pub limiting_acceleration: Option<LimitingSpeed>,
     /// The earliest violation of each kind that occurred, in [`ViolationKind::ALL`]'s order.
     pub first_violations: Vec<Violation>,
     /// For each of `first_violations`, the spike episode it falls inside, if any.
@@ -275,6 +282,22 @@ impl Verdict {
             .fold(None, |best, j| largest_share(best, j, |j| j.share))
             // No joint moved (a summary with no sample): no speed limits anything.
             .filter(|j| j.share > 0.0);
+        let limiting_acceleration = summary
+            .acceleration_peaks
+            .iter()
+            .zip(&summary.acceleration_limits)
+            .enumerate()
+            .filter_map(|(i, (peak, limit))| {
+                limit.map(|limit| LimitingSpeed {
+                    joint: i + 1,
+                    peak: peak.value,
+                    limit,
+                    share: peak.value.abs() / limit,
+                    at: peak.at,
+                })
+            })
+            .fold(None, |best, j| largest_share(best, j, |j| j.share))
+            .filter(|j| j.share > 0.0);
         let first_violations: Vec<Violation> = ViolationKind::ALL
             .iter()
             .filter_map(|&kind| {
@@ -297,6 +320,7 @@ impl Verdict {
             feasible: summary.violations.is_empty(),
             limiting_joint,
             limiting_speed,
+            limiting_acceleration,
             first_violations,
             first_violations_in_spike,
             headroom,
@@ -307,14 +331,22 @@ impl Verdict {
     /// The headline: `FEASIBLE: ...` or `NOT FEASIBLE: n limit(s) broken`.
     pub fn headline(&self, summary: &Summary) -> String {
         if self.feasible {
-            "FEASIBLE: no joint limit, speed, rating, tracking, reach or wall limit broken".to_string()
+            // Acceleration is named when some joint has an acceleration limit to break.
+            let acceleration = if summary.acceleration_limits.iter().any(Option::is_some) {
+                "acceleration, "
+            } else {
+                ""
+            };
+            format!(
+                "FEASIBLE: no joint limit, speed, {acceleration}rating, tracking, reach or wall limit broken"
+            )
         } else {
             format!("NOT FEASIBLE: {} limit(s) broken", summary.violations.len())
         }
     }
 
     /// What the verdict found, one [`VerdictDetail`] an item, in the order the terminal
-    /// prints them: the limiting joint, the limiting speed, the first violation of each kind, the force headroom,
+    /// prints them: the limiting joint, the limiting speed and acceleration, the first violation of each kind, the force headroom,
     /// the pressing each joint needs, the closest link to the wall.
     pub fn details(&self, summary: &Summary) -> Vec<VerdictDetail> {
         let mut details = Vec::new();
@@ -370,6 +402,33 @@ impl Verdict {
                 "limiting speed".to_string(),
                 format!(
                     "joint {} at {:.1}% of its speed limit ({:.4} of {:.4}) at t = {:.3} s, segment {}, stroke {}{faster}",
+                    j.joint,
+                    j.share * 100.0,
+                    j.peak,
+                    j.limit,
+                    j.at.time,
+                    j.at.segment,
+                    j.at.stroke
+                ),
+            );
+        }
+        if let Some(j) = &self.limiting_acceleration {
+            // Accelerations scale with the square of the timing's speed-up.
+            let faster = if j.share > 1.0 {
+                format!(
+                    "; the path needs timing at least {:.2}x slower to stay within it",
+                    (j.share.sqrt() * 100.0).ceil() / 100.0
+                )
+            } else {
+                format!(
+                    "; the same path timed up to {:.2}x faster stays within it",
+                    (100.0 / j.share.sqrt()).floor() / 100.0
+                )
+            };
+            push(
+                "limiting acceleration".to_string(),
+                format!(
+                    "joint {} at {:.1}% of its acceleration limit ({:.4} of {:.4}) at t = {:.3} s, segment {}, stroke {}{faster}",
                     j.joint,
                     j.share * 100.0,
                     j.peak,

@@ -13,6 +13,9 @@ pub enum ViolationKind {
     /// Joint speed above its limit.
     #[serde(rename = "speed")]
     VelocityLimit,
+    /// Joint acceleration above its limit.
+    #[serde(rename = "acceleration")]
+    AccelerationLimit,
     /// Joint torque magnitude above its rating.
     #[serde(rename = "rating")]
     RatedTorque,
@@ -37,6 +40,7 @@ impl ViolationKind {
         match self {
             ViolationKind::PositionLimit => "joint limit",
             ViolationKind::VelocityLimit => "velocity limit",
+            ViolationKind::AccelerationLimit => "acceleration limit",
             ViolationKind::RatedTorque => "rated torque",
             ViolationKind::Tracking => "path not followed",
             ViolationKind::Reach => "out of reach",
@@ -49,6 +53,7 @@ impl ViolationKind {
         match self {
             ViolationKind::PositionLimit => "joint_limit",
             ViolationKind::VelocityLimit => "speed",
+            ViolationKind::AccelerationLimit => "acceleration",
             ViolationKind::RatedTorque => "rating",
             ViolationKind::Tracking => "tracking",
             ViolationKind::Reach => "reach",
@@ -57,9 +62,10 @@ impl ViolationKind {
     }
 
     /// Every kind, in the order the verdict lists them.
-    pub const ALL: [ViolationKind; 6] = [
+    pub const ALL: [ViolationKind; 7] = [
         ViolationKind::PositionLimit,
         ViolationKind::VelocityLimit,
+        ViolationKind::AccelerationLimit,
         ViolationKind::RatedTorque,
         ViolationKind::Tracking,
         ViolationKind::Reach,
@@ -115,6 +121,7 @@ impl ViolationKind {
         match self {
             ViolationKind::PositionLimit | ViolationKind::WallCrossing => (value - limit).abs(),
             ViolationKind::VelocityLimit
+            | ViolationKind::AccelerationLimit
             | ViolationKind::RatedTorque
             | ViolationKind::Tracking
             | ViolationKind::Reach => value.abs() - limit,

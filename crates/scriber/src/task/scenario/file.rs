@@ -28,6 +28,16 @@ pub(super) struct ScenarioFile {
     pub(super) contact: ContactFile,
     #[serde(default)]
     pub(super) solver: SolverFile,
+    #[serde(default)]
+    pub(super) limits: LimitsFile,
+}
+
+/// `[limits]`: the robot's limits as this scenario sets them, over the robot file's.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct LimitsFile {
+    /// One a joint, rad/s^2 (m/s^2 for a prismatic joint).
+    pub(super) max_acceleration: Option<Vec<f64>>,
 }
 
 #[derive(Debug, Default, Deserialize)]

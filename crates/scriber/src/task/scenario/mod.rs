@@ -57,6 +57,9 @@
 //! # corner_tolerance = 0.0001        # m the blend arc may pass from a vertex
 //! # corner_max_turn_deg = 45.0       # sharper corners stop (default "stop": every one)
 //!
+//! [limits]                           # optional: limits over the robot file's
+//! # max_acceleration = [15, 7.5, 10, 12.5, 15, 20, 20]   # rad/s^2, one a joint
+//!
 //! [contact]
 //! force = 5.0                        # N into the wall
 //! friction = 0.0                     # Coulomb coefficient

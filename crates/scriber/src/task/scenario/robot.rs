@@ -60,6 +60,17 @@ pub(super) fn robot(file: &ScenarioFile, base: &FsPath) -> Result<Model> {
         }
         model = model.with_link_radii(radii, "wall.link_radii")?;
     }
+    if let Some(accelerations) = &file.limits.max_acceleration {
+        for &a in accelerations {
+            positive_at_most(
+                "limits.max_acceleration",
+                a,
+                limits::MAX_JOINT_ACCELERATION,
+                " rad/s^2 (m/s^2 for a prismatic joint)",
+            )?;
+        }
+        model = model.with_acceleration_limits(accelerations, "limits.max_acceleration")?;
+    }
     Ok(model)
 }
 

@@ -64,6 +64,7 @@ pub fn row(
         inertia,
         limits: None,
         max_velocity: None,
+        max_acceleration: None,
         max_torque: None,
     }
 }

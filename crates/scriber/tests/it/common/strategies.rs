@@ -93,6 +93,7 @@ pub fn dh_joint() -> impl Strategy<Value = DhJoint> {
             inertia,
             limits: None,
             max_velocity: None,
+            max_acceleration: None,
             max_torque: None,
         })
 }

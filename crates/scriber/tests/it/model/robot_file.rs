@@ -70,5 +70,35 @@ fn robot_files_round_trip_to_equal_descriptions_and_models() {
     awkward.joints[2].limits = Some([-(1000.0 - 1e-12), 2.0_f64.sqrt()]);
     awkward.joints[2].max_velocity = Some(f64::MIN_POSITIVE);
     awkward.joints[2].max_torque = Some(1e7 * (1.0 - f64::EPSILON));
+    awkward.joints[1].max_acceleration = Some(1.0 / 3.0);
     check_round_trip("awkward floats", &awkward);
+    // The acceleration limit is written, and reaches the model's joint.
+    let text = robot_file::to_toml(&awkward);
+    assert!(text.contains("max_acceleration = 0.3333333333333333"), "{text}");
+    let model = robot_file::model_from_str(&text, "awkward").unwrap();
+    assert_eq!(model.joints()[1].max_acceleration, Some(1.0 / 3.0));
+    assert_eq!(model.joints()[0].max_acceleration, None);
+}
+
+/// An acceleration limit must be a finite number > 0 and at most 10^5 rad/s^2; the error
+/// names the joint and the key.
+#[test]
+fn acceleration_limits_are_checked() {
+    for (value, says) in [
+        ("-1.0", "finite number > 0"),
+        ("0.0", "finite number > 0"),
+        ("2e5", "at most 100000"),
+    ] {
+        let mut robot = rpr_description(Convention::Standard);
+        robot.joints[1].max_acceleration = Some(1.0);
+        let text = robot_file::to_toml(&robot)
+            .replace("max_acceleration = 1.0", &format!("max_acceleration = {value}"));
+        let e = robot_file::model_from_str(&text, "arm.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("max_acceleration") && e.contains("joint 2") && e.contains(says),
+            "{value}: {e}"
+        );
+    }
 }

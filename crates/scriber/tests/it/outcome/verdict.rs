@@ -314,3 +314,59 @@ fn the_limiting_speed_is_reached_by_the_path_timed_one_over_its_share_faster() {
         );
     }
 }
+
+/// Joint accelerations scale with the square of the timing: the report's arch (open-loop
+/// Euler, the same joint positions whatever the timing) with made-up acceleration limits,
+/// timed `sqrt(1 / share)` times faster, brings the limiting-acceleration joint to its limit
+/// (round-off, 1e-9 relative), and the run then breaks no acceleration limit, while one
+/// timed 1% faster still breaks exactly that joint's, first at that sample. The peaks are the
+/// largest `|qdd|` of the samples (recomputed here from the sample stream).
+#[test]
+fn the_limiting_acceleration_is_reached_by_the_path_timed_sqrt_one_over_its_share_faster() {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+    let text = std::fs::read_to_string(examples.join("report.toml")).unwrap()
+        + "\n[limits]\nmax_acceleration = [0.5, 0.4, 0.3, 0.2, 0.2, 0.1]\n";
+    let load = |text: &str| Scenario::from_str(text, "report.toml", &examples, "report").unwrap();
+    let scenario = load(&text);
+    let mut peaks = [0.0f64; 6];
+    let slow = simulate(&scenario.task, |s| {
+        for (p, a) in peaks.iter_mut().zip(s.qdd) {
+            *p = p.max(a.abs());
+        }
+        ControlFlow::Continue(())
+    })
+    .unwrap();
+    for (k, peak) in slow.acceleration_peaks.iter().enumerate() {
+        assert_eq!(peak.value.abs(), peaks[k], "joint {}", k + 1);
+    }
+    let limits = [0.5, 0.4, 0.3, 0.2, 0.2, 0.1];
+    let shares: Vec<f64> = (0..6).map(|k| peaks[k] / limits[k]).collect();
+    let best = (0..6).max_by(|&a, &b| shares[a].total_cmp(&shares[b])).unwrap();
+    let verdict = Verdict::of(&slow);
+    let limiting = verdict.limiting_acceleration.expect("limits were given");
+    assert_eq!((limiting.joint, limiting.share), (best + 1, shares[best]));
+    assert!(limiting.share < 1.0, "{}", limiting.share);
+    assert!(verdict.feasible);
+
+    let retimed = |factor: f64| {
+        let duration = 40.0 / factor;
+        let fast = text.replace(
+            "segment_duration = 40.0",
+            &format!("segment_duration = {duration:?}"),
+        );
+        run(&load(&fast).task)
+    };
+    let at_limit = retimed(1.0 / limiting.share.sqrt());
+    let reached = Verdict::of(&at_limit).limiting_acceleration.unwrap();
+    assert_eq!(reached.joint, limiting.joint);
+    assert!((reached.share - 1.0).abs() < 1e-9, "{}", reached.share);
+    let over = retimed(1.01 / limiting.share.sqrt());
+    let broken: Vec<_> = over
+        .violations
+        .iter()
+        .filter(|v| v.kind == ViolationKind::AccelerationLimit)
+        .collect();
+    assert_eq!(broken.len(), 1, "{broken:?}");
+    assert_eq!(broken[0].joint, limiting.joint);
+    assert!(!Verdict::of(&over).feasible);
+}
