@@ -417,3 +417,44 @@ fn ik_failure_says_which_start_came_closest_and_whether_limits_blocked_it() {
         "{err}"
     );
 }
+
+/// `H(q)` and its gradient by hand on a three-joint arm with an off-centre range ([0, 2]:
+/// middle 1, half-width 1), a wide one ([-1, 3]: middle 1, half-width 2) and one of zero
+/// width ([0.5, 0.5]), which is no range to stay in the middle of and adds only the posture
+/// term; weights other than 1 so that each one's place in the sum shows.
+#[test]
+fn the_objective_and_its_gradient_equal_their_hand_computed_values() {
+    let mut robot = crate::common::robots::rpr_description(scriber::model::dh::Convention::Standard);
+    robot.joints[0].limits = Some([0.0, 2.0]);
+    robot.joints[1].limits = Some([-1.0, 3.0]);
+    robot.joints[2].limits = Some([0.5, 0.5]);
+    let model = robot.to_model().unwrap();
+    let settings = NullSpace {
+        gain: 2.0,
+        limit_weight: 3.0,
+        posture_weight: 0.5,
+    };
+    let posture = [0.2, 0.1, 0.5];
+    let q = [1.5, 2.0, 0.5];
+    // Limits: 3/2 ((1.5 - 1) / 1)^2 + 3/2 ((2 - 1) / 2)^2 = 0.375 + 0.375; posture:
+    // 0.25 (1.3^2 + 1.9^2 + 0).
+    let expected = 0.375 + 0.375 + 0.25 * (1.3f64.powi(2) + 1.9f64.powi(2));
+    let h = settings.objective(&model, &posture, &q);
+    assert!((h - expected).abs() < 1e-15, "{h} vs {expected}");
+    let mut g = [0.0; 3];
+    settings.gradient(&model, &posture, &q, &mut g);
+    // 0.5 (q - posture) + 3 (q - middle) / half^2.
+    let expected = [0.5 * 1.3 + 3.0 * 0.5, 0.5 * 1.9 + 3.0 * 1.0 / 4.0, 0.0];
+    for k in 0..3 {
+        assert!(
+            (g[k] - expected[k]).abs() < 1e-15,
+            "joint {}: {} vs {}",
+            k + 1,
+            g[k],
+            expected[k]
+        );
+    }
+    let mut z = [0.0; 3];
+    settings.motion(&model, &posture, &q, &mut z);
+    assert_eq!(z, [-2.0 * g[0], -2.0 * g[1], -2.0 * g[2]]);
+}
