@@ -88,6 +88,14 @@ pub struct JointRow {
     pub speed_utilisation: Option<f64>,
     /// `rad/s` or `m/s`.
     pub speed_unit: String,
+    /// Largest `|qdd|`, rad/s^2 or m/s^2.
+    pub peak_acceleration: f64,
+    /// When it happened, s.
+    pub peak_acceleration_time_s: f64,
+    /// The joint's acceleration limit, if the model has one.
+    pub acceleration_limit: Option<f64>,
+    /// Peak acceleration over the limit.
+    pub acceleration_utilisation: Option<f64>,
 }
 
 /// One broken limit.
@@ -319,6 +327,7 @@ pub fn summary_table(scenario: &Scenario, summary: &Summary) -> SummaryTable {
     let (mean, rms, peak) = (stats.mean(), stats.rms(), stats.peak());
     let (margin, usage) = (summary.torque_margin(), summary.torque_utilisation());
     let speed_usage = summary.speed_utilisation();
+    let acceleration_usage = summary.acceleration_utilisation();
     let rows = joints
         .iter()
         .enumerate()
@@ -338,6 +347,10 @@ pub fn summary_table(scenario: &Scenario, summary: &Summary) -> SummaryTable {
             speed_limit: summary.speed_limits[i],
             speed_utilisation: speed_usage[i],
             speed_unit: j.kind.speed_unit().to_string(),
+            peak_acceleration: summary.acceleration_peaks[i].value.abs(),
+            peak_acceleration_time_s: summary.acceleration_peaks[i].at.time,
+            acceleration_limit: summary.acceleration_limits[i],
+            acceleration_utilisation: acceleration_usage[i],
         })
         .collect();
     let mut figures = vec![(
