@@ -628,3 +628,17 @@ fn deep_nesting_is_refused_before_it_overflows_the_stack() {
     .unwrap();
     assert!(svg_strokes_from_str(&found, "found.svg", &width(0.1, [0.0, 0.0])).is_err());
 }
+
+/// An SVG with an XML declaration and a document type declaration (as Inkscape and older
+/// editors write them) reads as the same drawing as without.
+#[test]
+fn an_svg_with_a_doctype_reads_as_without() {
+    let body = r#"<path d="M 10 10 L 190 10 L 100 150 Z"/>"#;
+    let plain = svg(body);
+    let declared = format!(
+        "<?xml version=\"1.0\" standalone=\"no\"?>\n<!DOCTYPE svg PUBLIC \"-//W3C//DTD SVG 1.1//EN\" \
+         \"http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd\">\n{plain}"
+    );
+    let options = width(0.1, [0.0, 0.0]);
+    assert_eq!(strokes(&declared, &options), strokes(&plain, &options));
+}
