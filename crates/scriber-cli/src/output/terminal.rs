@@ -53,43 +53,24 @@ pub fn print_summary(run: &DrawRun) {
     }
     println!();
     // Speed use beside torque use: where a joint's speed, not its torque, bounds the timing.
-    println!(
-        "{:>5} {:>10} {:>10} {:>8} {:>6}",
-        "joint", "peak |qd|", "at t (s)", "limit", "use"
+    let units: Vec<&str> = task.model.joints().iter().map(|j| j.kind.speed_unit()).collect();
+    print_rate_table(
+        "peak |qd|",
+        &summary.speed_peaks,
+        &summary.speed_limits,
+        &summary.speed_utilisation(),
+        &units,
+        "",
     );
-    let speed_usage = summary.speed_utilisation();
-    for (i, joint) in task.model.joints().iter().enumerate() {
-        let peak = &summary.speed_peaks[i];
-        println!(
-            "{:>5} {:>10.4} {:>10.3} {:>8} {:>6}  {}",
-            i + 1,
-            peak.value.abs(),
-            peak.at.time,
-            summary.speed_limits[i].map_or("-".into(), |l| format!("{l:.3}")),
-            speed_usage[i].map_or("-".into(), |u| format!("{:.1}%", u * 100.0)),
-            joint.kind.speed_unit()
-        );
-    }
-    println!();
     if summary.acceleration_limits.iter().any(Option::is_some) {
-        println!(
-            "{:>5} {:>10} {:>10} {:>8} {:>6}",
-            "joint", "peak |qdd|", "at t (s)", "limit", "use"
+        print_rate_table(
+            "peak |qdd|",
+            &summary.acceleration_peaks,
+            &summary.acceleration_limits,
+            &summary.acceleration_utilisation(),
+            &units,
+            "^2",
         );
-        let usage = summary.acceleration_utilisation();
-        for (i, joint) in task.model.joints().iter().enumerate() {
-            let peak = &summary.acceleration_peaks[i];
-            println!(
-                "{:>5} {:>10.4} {:>10.3} {:>8} {:>6}  {}^2",
-                i + 1,
-                peak.value.abs(),
-                peak.at.time,
-                summary.acceleration_limits[i].map_or("-".into(), |l| format!("{l:.3}")),
-                usage[i].map_or("-".into(), |u| format!("{:.1}%", u * 100.0)),
-                joint.kind.speed_unit()
-            );
-        }
-        println!();
     }
     let closure = if summary.closed_path {
         format!("shape closure {:.4} mm", summary.closure_error * 1e3)
@@ -130,4 +111,32 @@ pub fn print_warnings(run: &DrawRun) {
     for w in &run.summary.all_warnings() {
         eprintln!("warning: {w}");
     }
+}
+
+/// A table of each joint's peak rate (speed or acceleration), when, its limit and its use;
+/// `power` follows the speed unit (`^2` for accelerations).
+fn print_rate_table(
+    heading: &str,
+    peaks: &[scriber::task::summary::Peak],
+    limits: &[Option<f64>],
+    usage: &[Option<f64>],
+    units: &[&str],
+    power: &str,
+) {
+    println!(
+        "{:>5} {:>10} {:>10} {:>8} {:>6}",
+        "joint", heading, "at t (s)", "limit", "use"
+    );
+    for (i, peak) in peaks.iter().enumerate() {
+        println!(
+            "{:>5} {:>10.4} {:>10.3} {:>8} {:>6}  {}{power}",
+            i + 1,
+            peak.value.abs(),
+            peak.at.time,
+            limits[i].map_or("-".into(), |l| format!("{l:.3}")),
+            usage[i].map_or("-".into(), |u| format!("{:.1}%", u * 100.0)),
+            units[i]
+        );
+    }
+    println!();
 }

@@ -419,43 +419,19 @@ impl Timing {
                     } else {
                         (travel_speed, travel_acceleration)
                     };
-                    if through {
+                    let (duration, law) = if through {
                         let cap = speed_cap(segment, speed, acceleration);
-                        let (duration, law) =
-                            profile(length, junctions[k], junctions[k + 1], cap, acceleration);
-                        let steps = (duration * rate).ceil().max(1.0);
-                        push(
-                            (
-                                if segment.pen_down() {
-                                    "speed"
-                                } else {
-                                    "travel_speed"
-                                },
-                                "rate",
-                            ),
-                            duration,
-                            steps,
-                            length,
-                            law,
-                        )?;
-                        continue;
-                    }
-                    let (duration, law) = trapezoid(length, speed, acceleration);
+                        profile(length, junctions[k], junctions[k + 1], cap, acceleration)
+                    } else {
+                        trapezoid(length, speed, acceleration)
+                    };
                     let steps = (duration * rate).ceil().max(1.0);
-                    push(
-                        (
-                            if segment.pen_down() {
-                                "speed"
-                            } else {
-                                "travel_speed"
-                            },
-                            "rate",
-                        ),
-                        duration,
-                        steps,
-                        length,
-                        law,
-                    )?;
+                    let field = if segment.pen_down() {
+                        "speed"
+                    } else {
+                        "travel_speed"
+                    };
+                    push((field, "rate"), duration, steps, length, law)?;
                 }
             }
         }

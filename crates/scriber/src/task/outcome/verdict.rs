@@ -30,7 +30,7 @@
 
 use serde::Serialize;
 
-use super::summary::{LinkClearance, Summary, Violation, ViolationKind, When};
+use super::summary::{LinkClearance, Peak, Summary, Violation, ViolationKind, When};
 use super::warning::{Singularity, SpikeCause, SpikeQuantity, Warning};
 
 /// The spike episode a verdict entry falls inside (from its [`Warning::Spike`]).
@@ -233,6 +233,26 @@ pub struct Verdict {
     pub link_clearance: Option<LinkClearance>,
 }
 
+/// The joint whose peak (speed or acceleration) is the largest share of its limit, the
+/// earlier on ties; `None` without limits or when no joint moved (a summary with no sample).
+fn limiting_rate(peaks: &[Peak], limits: &[Option<f64>]) -> Option<LimitingSpeed> {
+    peaks
+        .iter()
+        .zip(limits)
+        .enumerate()
+        .filter_map(|(i, (peak, limit))| {
+            limit.map(|limit| LimitingSpeed {
+                joint: i + 1,
+                peak: peak.value,
+                limit,
+                share: peak.value.abs() / limit,
+                at: peak.at,
+            })
+        })
+        .fold(None, |best, j| largest_share(best, j, |j| j.share))
+        .filter(|j| j.share > 0.0)
+}
+
 /// The fold step that keeps the joint of the largest share, the earlier on ties.
 fn largest_share<T>(best: Option<T>, next: T, share: fn(&T) -> f64) -> Option<T> {
     match best {
@@ -265,39 +285,8 @@ impl Verdict {
                 in_spike: InSpike::containing(summary, j.at.time),
                 ..j
             });
-        let limiting_speed = summary
-            .speed_peaks
-            .iter()
-            .zip(&summary.speed_limits)
-            .enumerate()
-            .filter_map(|(i, (peak, limit))| {
-                limit.map(|limit| LimitingSpeed {
-                    joint: i + 1,
-                    peak: peak.value,
-                    limit,
-                    share: peak.value.abs() / limit,
-                    at: peak.at,
-                })
-            })
-            .fold(None, |best, j| largest_share(best, j, |j| j.share))
-            // No joint moved (a summary with no sample): no speed limits anything.
-            .filter(|j| j.share > 0.0);
-        let limiting_acceleration = summary
-            .acceleration_peaks
-            .iter()
-            .zip(&summary.acceleration_limits)
-            .enumerate()
-            .filter_map(|(i, (peak, limit))| {
-                limit.map(|limit| LimitingSpeed {
-                    joint: i + 1,
-                    peak: peak.value,
-                    limit,
-                    share: peak.value.abs() / limit,
-                    at: peak.at,
-                })
-            })
-            .fold(None, |best, j| largest_share(best, j, |j| j.share))
-            .filter(|j| j.share > 0.0);
+        let limiting_speed = limiting_rate(&summary.speed_peaks, &summary.speed_limits);
+        let limiting_acceleration = limiting_rate(&summary.acceleration_peaks, &summary.acceleration_limits);
         let first_violations: Vec<Violation> = ViolationKind::ALL
             .iter()
             .filter_map(|&kind| {
