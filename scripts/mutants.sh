@@ -11,20 +11,20 @@
 # Modules (name: file; tests run; mutants; minutes measured on two shared cores, debug):
 #   summary:    task/outcome/summary.rs   lib + it, filter "outcome"     104  28
 #   verdict:    task/outcome/verdict.rs   lib + it, filter "outcome"      65  ~17
-#   urdf:       model/urdf.rs             lib + it, filter "urdf"         81  (~20, estimated)
+#   urdf:       model/urdf.rs             lib + it, filter "urdf"         83  23
 #   compare:    algorithm/compare/mod.rs  lib, filter "compare"           43  (~10, estimated)
 #   order:      task/drawing/order.rs     lib + it, filter "order"       315  (~75, estimated)
 #   set:        scriber-cli output/set.rs bin + it, filter "set"          53  (~15, estimated)
 #   clearance:  task/wall/clearance.rs    lib + it, "clearance|wall"      20  (~5, estimated)
-#   redundancy: task/redundancy.rs        lib + it, filter "redundancy"   88  (~25, estimated)
-#   svg:        task/drawing/svg.rs       lib + it, filter "svg"          90  (~25, estimated)
+#   redundancy: task/redundancy.rs        lib + it, filter "redundancy"   88  18
+#   svg:        task/drawing/svg.rs       lib + it, filter "svg"          98  33
+#   spike:      task/simulate/spike.rs    lib + it, filter "spike"        (~60, estimated)
 # About 15 s a mutant: an incremental build (3 to 13 s) and the filtered tests (6 to 18 s).
 # Re-running a module after adding tests: MUTANTS_ARGS=--iterate skips the mutants its
 # mutants.out/ already records as caught.
 # compare/fit.rs and report.rs (the fit's numerics, the report's
 # text) are not in the list: some 200 more mutants, run them with
 # `MUTANTS_ARGS="--file crates/scriber/src/algorithm/compare/fit.rs" scripts/mutants.sh compare`.
-# The spike detector (simulate/spike.rs) is not in the list.
 #
 # The mutants are tried in the source tree itself (`--in-place`: no copy, so no cold build
 # of the workspace for each module), which the script refuses on a tree with uncommitted
@@ -54,21 +54,23 @@ declare -A file=(
     [clearance]=$lib/task/wall/clearance.rs
     [redundancy]=$lib/task/redundancy.rs
     [svg]=$lib/task/drawing/svg.rs
+    [spike]=$lib/task/simulate/spike.rs
 )
 # cargo test targets, then the test-name filters (any one matches).
 declare -A targets=(
     [summary]="--lib --test=it" [verdict]="--lib --test=it" [urdf]="--lib --test=it"
     [compare]="--lib" [order]="--lib --test=it" [set]="--bin=scriber --test=it"
     [clearance]="--lib --test=it" [redundancy]="--lib --test=it" [svg]="--lib --test=it"
+    [spike]="--lib --test=it"
 )
 declare -A filters=(
     [summary]="outcome" [verdict]="outcome" [urdf]="urdf" [compare]="compare"
     [order]="order" [set]="set" [clearance]="clearance wall" [redundancy]="redundancy"
-    [svg]="svg"
+    [svg]="svg" [spike]="spike"
 )
 modules=("$@")
 if [ ${#modules[@]} -eq 0 ]; then
-    modules=(summary verdict urdf compare order set clearance redundancy svg)
+    modules=(summary verdict urdf compare order set clearance redundancy svg spike)
 fi
 
 status=0
