@@ -32,6 +32,7 @@ mod kinematics;
 mod manipulability;
 mod rnea;
 mod static_torque;
+pub mod topp;
 
 pub use crba::mass_matrix;
 pub use gravity::gravity;

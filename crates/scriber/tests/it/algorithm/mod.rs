@@ -13,3 +13,4 @@ mod jacobian;
 mod kinematics;
 mod rnea;
 mod static_torque;
+mod topp_reference;
