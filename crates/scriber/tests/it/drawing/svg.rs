@@ -642,3 +642,46 @@ fn an_svg_with_a_doctype_reads_as_without() {
     let options = width(0.1, [0.0, 0.0]);
     assert_eq!(strokes(&declared, &options), strokes(&plain, &options));
 }
+
+/// A quadratic Bézier's second derivative is constant, `2 (p0 - 2 c + p)`, so a step `h` in
+/// its parameter strays from its chord by exactly `h^2 |B''| / 8`: the fewest equal steps
+/// within the tolerance is `ceil(sqrt(|B''| / (8 tol)))`, here 32 (|B''| = 800 SVG units,
+/// 0.1 units of tolerance), and that is how many chords the curve gets, each within the
+/// tolerance of the curve.
+#[test]
+fn a_quadratic_gets_the_fewest_equal_chords_within_tolerance() {
+    let document = svg(r#"<path d="M -100 -100 Q 0 100 100 -100" fill="none" stroke="black"/>"#);
+    // 200 units wide drawn 0.2 m wide: 1 mm a unit, so 0.1 mm is 0.1 units.
+    let options = SvgOptions {
+        tolerance: 1e-4,
+        ..width(0.2, [0.0, 0.0])
+    };
+    let result = strokes(&document, &options);
+    assert_eq!(result.len(), 1);
+    let chords = result[0].len() - 1;
+    let expected = (800.0f64 / (8.0 * 0.1)).sqrt().ceil() as usize;
+    assert_eq!(chords, expected);
+    // The curve, dense, in wall metres (y flipped, centred on its bounding box: x in
+    // [-0.1, 0.1], y in [-0.1, 0] before the flip).
+    let truth: Vec<[f64; 2]> = (0..=4000)
+        .map(|i| {
+            let t = i as f64 / 4000.0;
+            let x = -100.0 * (1.0 - t) * (1.0 - t) + 100.0 * t * t;
+            let y = -100.0 * (1.0 - t) * (1.0 - t) + 200.0 * t * (1.0 - t) - 100.0 * t * t;
+            [x * 1e-3, -(y + 50.0) * 1e-3]
+        })
+        .collect();
+    let error = farthest(&truth, &result[0]);
+    assert!(error <= 1e-4 * (1.0 + 1e-6) + F32 * 0.2, "{error}");
+}
+
+/// A filled subpath of two points encloses nothing: it is a stroke, and no filled region.
+#[test]
+fn a_filled_line_is_no_region() {
+    let document = svg(r#"<path d="M 10 10 L 100 10" fill="red" stroke="black"/>"#);
+    let drawing =
+        scriber::task::drawing::svg::svg_drawing_from_str(&document, "line.svg", &width(0.1, [0.0, 0.0]))
+            .unwrap();
+    assert_eq!(drawing.strokes.len(), 1);
+    assert!(drawing.fills.is_empty(), "{:?}", drawing.fills);
+}
