@@ -107,9 +107,19 @@ fn show(model: &Model) -> Result<ExitCode> {
     show_tcp(model);
     println!();
     println!("Limits and ratings");
+    // An acceleration column only for a robot that gives acceleration limits.
+    let accelerations = model.joints().iter().any(|j| j.max_acceleration.is_some());
     println!(
-        "{:>5} {:>24} {:>14} {:>14}",
-        "joint", "range", "max velocity", "rated effort"
+        "{:>5} {:>24} {:>14} {:>14}{}",
+        "joint",
+        "range",
+        "max velocity",
+        "rated effort",
+        if accelerations {
+            format!(" {:>20}", "max acceleration")
+        } else {
+            String::new()
+        }
     );
     for (i, joint) in model.joints().iter().enumerate() {
         let unit = joint.kind.position_unit();
@@ -117,8 +127,13 @@ fn show(model: &Model) -> Result<ExitCode> {
             || "-".to_string(),
             |[lo, hi]| format!("[{lo:.4}, {hi:.4}] {unit}"),
         );
+        let acceleration = if accelerations {
+            format!(" {:>14} {unit}/s^2", optional(joint.max_acceleration, 4))
+        } else {
+            String::new()
+        };
         println!(
-            "{:>5} {:>24} {:>10} {}/s {:>9} {}",
+            "{:>5} {:>24} {:>10} {}/s {:>9} {}{acceleration}",
             i + 1,
             range,
             optional(joint.max_velocity, 4),

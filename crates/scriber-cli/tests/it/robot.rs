@@ -258,3 +258,30 @@ fn robot_show_prints_the_urdf_chain_from_the_root_to_the_tip() {
     let chain: Vec<&str> = lines.take_while(|l| l.starts_with("  -> ")).collect();
     assert_eq!(chain, expected, "{stdout}");
 }
+
+/// A robot file's acceleration limits are shown in their own column (none is shown for a
+/// robot without them) and exported with the file.
+#[test]
+fn robot_show_lists_acceleration_limits_when_the_file_gives_them() {
+    let dir = temp_dir();
+    let exported = run(scriber().args(["robot", "export", "ur5e"]));
+    assert_success(&exported);
+    let text = stdout_of(&exported);
+    assert!(!text.contains("max_acceleration"));
+    let shown = stdout_of(&run(scriber().args(["robot", "show", "ur5e"])));
+    assert!(!shown.contains("max acceleration"), "{shown}");
+    let with = text.replacen("max_torque", "max_acceleration = 12.5\nmax_torque", 1);
+    let path = dir.path().join("arm.toml");
+    std::fs::write(&path, &with).unwrap();
+    let shown = run(scriber().args(["robot", "show"]).arg(&path));
+    assert_success(&shown);
+    let shown = stdout_of(&shown);
+    assert!(shown.contains("max acceleration"), "{shown}");
+    assert!(shown.contains("12.5000 rad/s^2"), "{shown}");
+    assert!(
+        shown.lines().filter(|l| l.ends_with("- rad/s^2")).count() == 5,
+        "{shown}"
+    );
+    let again = stdout_of(&run(scriber().args(["robot", "export"]).arg(&path)));
+    assert!(again.contains("max_acceleration = 12.5"), "{again}");
+}
