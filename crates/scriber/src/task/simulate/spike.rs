@@ -444,6 +444,26 @@ mod tests {
     use super::*;
     use crate::task::scenario::Scenario;
 
+    /// Values beyond the histogram's range land in its end bins: zero, NaN and 1e-15 in the
+    /// first (the median of those is 0), 1e9 and infinity in the last, whose centre is the
+    /// median of a run of them (10^(6 - 1/64)).
+    #[test]
+    fn the_histogram_keeps_values_outside_its_range_in_its_end_bins() {
+        let mut low = LogHistogram::new();
+        for v in [0.0, f64::NAN, 1e-15] {
+            low.add(v);
+        }
+        assert_eq!(low.median(), 0.0);
+        let mut high = LogHistogram::new();
+        for v in [1e9, f64::INFINITY, 1e300] {
+            high.add(v);
+        }
+        let last =
+            10f64.powf(LogHistogram::LOWEST + (LogHistogram::BINS as f64 - 0.5) / LogHistogram::PER_DECADE);
+        assert_eq!(high.median(), last);
+        assert!((last.log10() - (6.0 - 1.0 / 64.0)).abs() < 1e-12);
+    }
+
     /// Feeds the speed channel joint 1 speeds of 0.1 rad/s at 100 Hz (sigma_min 0.2), with
     /// the timing's velocity jumping at sample 40 and a 1 rad/s sample at `spike_at`: ten
     /// times the typical level but within 5x of what the path asks there (0.1 m/s through
