@@ -85,24 +85,10 @@ impl<'a> SummaryJson<'a> {
             torque_margin: summary.torque_margin(),
             torque_utilisation: summary.torque_utilisation(),
             speed_limit: &summary.speed_limits,
-            speed_peak: summary
-                .speed_peaks
-                .iter()
-                .map(|p| PeakJson {
-                    value: p.value,
-                    at: WhenJson::new(&p.at),
-                })
-                .collect(),
+            speed_peak: summary.speed_peaks.iter().map(PeakJson::new).collect(),
             speed_utilisation: summary.speed_utilisation(),
             acceleration_limit: &summary.acceleration_limits,
-            acceleration_peak: summary
-                .acceleration_peaks
-                .iter()
-                .map(|p| PeakJson {
-                    value: p.value,
-                    at: WhenJson::new(&p.at),
-                })
-                .collect(),
+            acceleration_peak: summary.acceleration_peaks.iter().map(PeakJson::new).collect(),
             acceleration_utilisation: summary.acceleration_utilisation(),
             joint_limit_margin: joint_limit_margins(&task.model, summary),
             tracking: TrackingJson {
@@ -241,6 +227,15 @@ struct PeakJson {
     at: WhenJson,
 }
 
+impl PeakJson {
+    fn new(peak: &scriber::task::summary::Peak) -> Self {
+        PeakJson {
+            value: peak.value,
+            at: WhenJson::new(&peak.at),
+        }
+    }
+}
+
 #[derive(Serialize)]
 struct WhenJson {
     time_s: f64,
@@ -304,24 +299,8 @@ impl VerdictJson {
                 peak_without_inertia: j.peak_without_inertia,
                 spike: j.in_spike,
             }),
-            limiting_speed: verdict.limiting_speed.map(|j| LimitingSpeedJson {
-                joint: j.joint,
-                peak: j.peak,
-                limit: j.limit,
-                share: j.share,
-                time_s: j.at.time,
-                segment: j.at.segment,
-                stroke: j.at.stroke,
-            }),
-            limiting_acceleration: verdict.limiting_acceleration.map(|j| LimitingSpeedJson {
-                joint: j.joint,
-                peak: j.peak,
-                limit: j.limit,
-                share: j.share,
-                time_s: j.at.time,
-                segment: j.at.segment,
-                stroke: j.at.stroke,
-            }),
+            limiting_speed: verdict.limiting_speed.as_ref().map(LimitingSpeedJson::new),
+            limiting_acceleration: verdict.limiting_acceleration.as_ref().map(LimitingSpeedJson::new),
             first_violations: FirstViolations(
                 verdict
                     .first_violations
@@ -420,6 +399,20 @@ struct LimitingSpeedJson {
     time_s: f64,
     segment: usize,
     stroke: usize,
+}
+
+impl LimitingSpeedJson {
+    fn new(j: &scriber::task::verdict::LimitingSpeed) -> Self {
+        LimitingSpeedJson {
+            joint: j.joint,
+            peak: j.peak,
+            limit: j.limit,
+            share: j.share,
+            time_s: j.at.time,
+            segment: j.at.segment,
+            stroke: j.at.stroke,
+        }
+    }
 }
 
 /// The first violation of each kind, keyed by the kind's machine name, in verdict order.

@@ -233,6 +233,37 @@ pub struct Verdict {
     pub link_clearance: Option<LinkClearance>,
 }
 
+impl LimitingSpeed {
+    /// The verdict's line: the joint, its share of its `what` limit, when, and how much
+    /// faster (or slower) the same path may be timed, `timing` being the share's factor in
+    /// timing terms (the share for speeds, its square root for accelerations). Rounded so
+    /// that the printed factor holds: down for "up to", up for "at least".
+    fn detail(&self, what: &str, timing: f64) -> String {
+        let faster = if self.share > 1.0 {
+            format!(
+                "; the path needs timing at least {:.2}x slower to stay within it",
+                (timing * 100.0).ceil() / 100.0
+            )
+        } else {
+            // A limiting rate has a share above zero.
+            format!(
+                "; the same path timed up to {:.2}x faster stays within it",
+                (100.0 / timing).floor() / 100.0
+            )
+        };
+        format!(
+            "joint {} at {:.1}% of its {what} limit ({:.4} of {:.4}) at t = {:.3} s, segment {}, stroke {}{faster}",
+            self.joint,
+            self.share * 100.0,
+            self.peak,
+            self.limit,
+            self.at.time,
+            self.at.segment,
+            self.at.stroke
+        )
+    }
+}
+
 /// The joint whose peak (speed or acceleration) is the largest share of its limit, the
 /// earlier on ties; `None` without limits or when no joint moved (a summary with no sample).
 fn limiting_rate(peaks: &[Peak], limits: &[Option<f64>]) -> Option<LimitingSpeed> {
@@ -374,58 +405,13 @@ impl Verdict {
             push("limiting joint".to_string(), text);
         }
         if let Some(j) = &self.limiting_speed {
-            // Rounded so that the printed factor holds: down for "up to", up for "at least".
-            let faster = if j.share > 1.0 {
-                format!(
-                    "; the path needs timing at least {:.2}x slower to stay within it",
-                    (j.share * 100.0).ceil() / 100.0
-                )
-            } else {
-                // `limiting_speed` has a share above zero.
-                format!(
-                    "; the same path timed up to {:.2}x faster stays within it",
-                    (100.0 / j.share).floor() / 100.0
-                )
-            };
-            push(
-                "limiting speed".to_string(),
-                format!(
-                    "joint {} at {:.1}% of its speed limit ({:.4} of {:.4}) at t = {:.3} s, segment {}, stroke {}{faster}",
-                    j.joint,
-                    j.share * 100.0,
-                    j.peak,
-                    j.limit,
-                    j.at.time,
-                    j.at.segment,
-                    j.at.stroke
-                ),
-            );
+            push("limiting speed".to_string(), j.detail("speed", j.share));
         }
         if let Some(j) = &self.limiting_acceleration {
             // Accelerations scale with the square of the timing's speed-up.
-            let faster = if j.share > 1.0 {
-                format!(
-                    "; the path needs timing at least {:.2}x slower to stay within it",
-                    (j.share.sqrt() * 100.0).ceil() / 100.0
-                )
-            } else {
-                format!(
-                    "; the same path timed up to {:.2}x faster stays within it",
-                    (100.0 / j.share.sqrt()).floor() / 100.0
-                )
-            };
             push(
                 "limiting acceleration".to_string(),
-                format!(
-                    "joint {} at {:.1}% of its acceleration limit ({:.4} of {:.4}) at t = {:.3} s, segment {}, stroke {}{faster}",
-                    j.joint,
-                    j.share * 100.0,
-                    j.peak,
-                    j.limit,
-                    j.at.time,
-                    j.at.segment,
-                    j.at.stroke
-                ),
+                j.detail("acceleration", j.share.sqrt()),
             );
         }
         for (k, v) in self.first_violations.iter().enumerate() {
