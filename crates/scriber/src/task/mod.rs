@@ -24,6 +24,7 @@
 //! had before the folders existed.
 
 pub mod drawing;
+pub mod fastest;
 pub mod ik;
 pub mod outcome;
 pub mod redundancy;

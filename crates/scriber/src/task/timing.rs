@@ -73,7 +73,7 @@ pub struct TravelTiming {
     pub rate: Option<f64>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 enum Law {
     Constant {
         speed: f64,
@@ -94,10 +94,21 @@ enum Law {
         up: f64,
         cruise: f64,
     },
+    /// Constant acceleration between knots: speed `v[i]` at arc length `s[i]`, reached at
+    /// time `t[i]` (the fastest timing's, [`crate::task::fastest`]).
+    Tabulated(std::sync::Arc<Knots>),
+}
+
+/// The knots of a tabulated law (see [`Law::Tabulated`]).
+#[derive(Debug, Clone, PartialEq)]
+struct Knots {
+    s: Vec<f64>,
+    v: Vec<f64>,
+    t: Vec<f64>,
 }
 
 /// The timing of one segment.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SegmentTiming {
     /// Time at which the segment starts, s.
     pub start_time: f64,
@@ -116,6 +127,18 @@ impl SegmentTiming {
     pub fn progress(&self, t: f64) -> (f64, f64, f64) {
         let t = t.clamp(0.0, self.duration);
         match self.law {
+            Law::Tabulated(ref knots) => {
+                if t >= self.duration {
+                    return (self.length, knots.v[knots.v.len() - 1], 0.0);
+                }
+                // The interval holding t: the last knot at or before it.
+                let i = knots.t.partition_point(|&ti| ti <= t).clamp(1, knots.t.len() - 1) - 1;
+                let span = knots.t[i + 1] - knots.t[i];
+                let u = (knots.v[i + 1] - knots.v[i]) / span;
+                let tau = t - knots.t[i];
+                let s = (knots.s[i] + knots.v[i] * tau + 0.5 * u * tau * tau).min(self.length);
+                (s, knots.v[i] + u * tau, u)
+            }
             Law::Constant { speed } => (speed * t, speed, 0.0),
             Law::Trapezoid {
                 peak,
@@ -173,6 +196,56 @@ impl SegmentTiming {
     /// The step length, s.
     pub fn dt(&self) -> f64 {
         self.duration / self.steps as f64
+    }
+
+    /// A segment of `length` starting at `start_time`, timed by knots: the pen at speed
+    /// `v[i]` (m/s) at arc length `s[i]` (m, from 0 to `length`, increasing), constant
+    /// acceleration between knots, sampled in `steps` equal steps. The time between knots
+    /// is `2 (s[i+1] - s[i]) / (v[i] + v[i+1])`, that of constant acceleration.
+    ///
+    /// # Errors
+    /// [`Error::InvalidScenario`] (field `timing.fastest`) when the knots do not make a law:
+    /// fewer than two, arc lengths that do not increase from 0 to `length`, a negative or
+    /// non-finite speed, two neighbouring knots at rest, no steps, or a duration over the
+    /// limit.
+    pub fn tabulated(start_time: f64, length: f64, steps: usize, s: Vec<f64>, v: Vec<f64>) -> Result<SegmentTiming> {
+        let fail = |problem: String| Err(bad("timing.fastest", problem));
+        if s.len() < 2 || s.len() != v.len() {
+            return fail(format!("a tabulated law needs two knots or more with a speed each, got {} and {}", s.len(), v.len()));
+        }
+        if s[0] != 0.0 || (s[s.len() - 1] - length).abs() > 1e-9 * length.max(1.0) {
+            return fail(format!("the knots must run from 0 to the segment's length {} m", show(length)));
+        }
+        if steps == 0 {
+            return fail("a segment needs one step or more".into());
+        }
+        let mut t = Vec::with_capacity(s.len());
+        t.push(0.0);
+        for i in 0..s.len() - 1 {
+            let (ds, sum) = (s[i + 1] - s[i], v[i] + v[i + 1]);
+            if !(ds > 0.0 && v[i] >= 0.0 && v[i + 1] >= 0.0 && sum > 0.0 && ds.is_finite() && sum.is_finite()) {
+                return fail(format!(
+                    "knot {}: arc lengths must increase and speeds be finite, >= 0 and not both 0 (s {} to {} m, v {} and {} m/s)",
+                    i + 1,
+                    show(s[i]),
+                    show(s[i + 1]),
+                    show(v[i]),
+                    show(v[i + 1])
+                ));
+            }
+            t.push(t[i] + 2.0 * ds / sum);
+        }
+        let duration = t[t.len() - 1];
+        if !(duration <= MAX_DURATION_S) {
+            return fail(format!("a segment would take {} s, more than the limit of {} s", show(duration), show(MAX_DURATION_S)));
+        }
+        Ok(SegmentTiming {
+            start_time,
+            duration,
+            steps,
+            length,
+            law: Law::Tabulated(std::sync::Arc::new(Knots { s, v, t })),
+        })
     }
 }
 
@@ -473,12 +546,7 @@ fn junction_speeds(
     let mut v = vec![0.0; segments.len() + 1];
     for k in 1..segments.len() {
         let (a, b) = (&segments[k - 1], &segments[k]);
-        if !(a.pen_down() && b.pen_down()) {
-            continue;
-        }
-        let (end, start) = (a.at(a.length()), b.at(0.0));
-        let gap = (end.position[0] - start.position[0]).hypot(end.position[1] - start.position[1]);
-        if gap <= CONNECT_TOLERANCE && turn(end.tangent, start.tangent).abs() <= TANGENT_TURN {
+        if passes_through(a, b) {
             v[k] = limits(a).0.min(limits(b).0);
         }
     }
@@ -495,6 +563,17 @@ fn junction_speeds(
 
 /// The duration and the law of a segment of `length` from rest to rest, at most `speed`,
 /// with `acceleration`: a trapezoid, or a triangle when too short to reach the speed.
+/// Whether the pen may pass from drawn segment `a` into drawn segment `b` without
+/// stopping: they meet, and tangentially. A corner, a lift or a landing stops it.
+pub(crate) fn passes_through(a: &Segment, b: &Segment) -> bool {
+    if !(a.pen_down() && b.pen_down()) {
+        return false;
+    }
+    let (end, start) = (a.at(a.length()), b.at(0.0));
+    let gap = (end.position[0] - start.position[0]).hypot(end.position[1] - start.position[1]);
+    gap <= CONNECT_TOLERANCE && turn(end.tangent, start.tangent).abs() <= TANGENT_TURN
+}
+
 fn trapezoid(length: f64, speed: f64, acceleration: f64) -> (f64, Law) {
     let (peak, ramp, cruise) = if length >= speed * speed / acceleration {
         (
@@ -575,6 +654,24 @@ impl Schedule {
     /// Total number of samples: the start plus one after every step.
     pub fn sample_count(&self) -> usize {
         1 + self.segments.iter().map(|s| s.steps).sum::<usize>()
+    }
+
+    /// Where each sample after the start lies, in order: its segment and the time from
+    /// that segment's start, s. A segment's last sample lies exactly at its end (its
+    /// duration), which is the next segment's start.
+    pub fn sample_points(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.segments.iter().enumerate().flat_map(|(k, seg)| {
+            (1..=seg.steps).map(move |j| {
+                // d * n / n may be an ulp off the end: the end is exact, so sample times never
+                // go back.
+                let local = if j == seg.steps {
+                    seg.duration
+                } else {
+                    seg.duration * j as f64 / seg.steps as f64
+                };
+                (k, local)
+            })
+        })
     }
 
     /// Times at which segments start, and the end time.

@@ -98,6 +98,10 @@ pub(super) struct TimingFile {
     pub(super) corners: Option<String>,
     pub(super) corner_tolerance: Option<f64>,
     pub(super) corner_max_turn_deg: Option<f64>,
+    pub(super) fastest: Option<bool>,
+    pub(super) safety: Option<f64>,
+    pub(super) max_pen_speed: Option<f64>,
+    pub(super) max_pen_acceleration: Option<f64>,
 }
 
 #[derive(Debug, Default, Deserialize)]

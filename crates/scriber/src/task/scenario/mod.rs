@@ -56,6 +56,10 @@
 //! # corners = "blend"                # speed timing only: through corners of small turn
 //! # corner_tolerance = 0.0001        # m the blend arc may pass from a vertex
 //! # corner_max_turn_deg = 45.0       # sharper corners stop (default "stop": every one)
+//! # fastest = true                   # the fastest timing within the joint speed,
+//! # safety = 1.0                     # acceleration and rated-torque limits times safety,
+//! # max_pen_speed = 0.5              # along the joint path of the timing above (see
+//! # max_pen_acceleration = 2.0       # task::fastest); optional pen caps, m/s and m/s^2
 //!
 //! [limits]                           # optional: limits over the robot file's
 //! # max_acceleration = [15, 7.5, 10, 12.5, 15, 20, 20]   # rad/s^2, one a joint
@@ -100,6 +104,7 @@ use crate::error::{Error, Result, ScenarioError};
 use crate::math::Vec3;
 use crate::model::Data;
 use crate::task::drawing::{Path, Shape};
+use crate::task::fastest::{fastest, Fastest};
 use crate::task::ik::DampedSolve;
 use crate::task::redundancy::NullSpace;
 use crate::task::report_replica::{report_arch, report_start};
@@ -131,6 +136,9 @@ pub struct Scenario {
     pub task: Task,
     /// Notes about how the scenario was set up (e.g. the solved start joints).
     pub notes: Vec<String>,
+    /// With `timing.fastest = true`: how the task's timing was found (the task's schedule
+    /// is [`Fastest::schedule`]).
+    pub fastest: Option<Fastest>,
 }
 
 impl Scenario {
@@ -168,6 +176,7 @@ impl Scenario {
                  mistakes and differs from these numbers: see docs/report.md"
                     .to_string(),
             ],
+            fastest: None,
         }
     }
 
@@ -311,7 +320,8 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
     let contact = solver::contact(&file.contact)?;
     let (solve, integrator, tracking_tolerance) = solver::solver(&file.solver, &schedule)?;
     let null_space = solver::null_space(&file.solver, &model, &schedule)?;
-    Ok(Scenario {
+    let fastest_settings = timing::fastest(&file.timing)?;
+    let mut scenario = Scenario {
         name: file.name.unwrap_or_else(|| default_name.to_string()),
         task: Task {
             model,
@@ -327,7 +337,14 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
             tracking_tolerance,
         },
         notes,
-    })
+        fastest: None,
+    };
+    if let Some(settings) = fastest_settings {
+        let found = fastest(&scenario.task, &settings)?;
+        scenario.task.schedule = found.schedule.clone();
+        scenario.fastest = Some(found);
+    }
+    Ok(scenario)
 }
 
 fn dynamics(name: Option<&str>) -> Result<Dynamics> {

@@ -1,5 +1,6 @@
 //! The `[timing]` section: per-segment durations and samples, or a speed profile, which
-//! may run through the corners of small turn (`corners = "blend"`).
+//! may run through the corners of small turn (`corners = "blend"`); and the fastest timing
+//! within the limits (`fastest = true`), found along the joint path of that timing.
 
 use super::check::*;
 use super::file::*;
@@ -7,6 +8,7 @@ use crate::error::{Error, Result};
 use crate::limits;
 use crate::task::drawing::blend::{blend_corners, CornerBlend};
 use crate::task::drawing::Path;
+use crate::task::fastest::FastestSettings;
 use crate::task::timing::{Schedule, Timing, TravelTiming};
 
 /// How the pen takes corners (`timing.corners`).
@@ -177,4 +179,45 @@ pub(super) fn timing(t: &TimingFile, path: &Path) -> Result<Schedule> {
         }
         .within("timing")
     })
+}
+
+/// The fastest timing `t` asks for, checked: `None` without `fastest = true`.
+pub(super) fn fastest(t: &TimingFile) -> Result<Option<FastestSettings>> {
+    if t.fastest != Some(true) {
+        for (field, given) in [
+            ("timing.safety", t.safety.is_some()),
+            ("timing.max_pen_speed", t.max_pen_speed.is_some()),
+            ("timing.max_pen_acceleration", t.max_pen_acceleration.is_some()),
+        ] {
+            if given {
+                return Err(invalid(field, "applies to fastest = true only"));
+            }
+        }
+        return Ok(None);
+    }
+    let mut settings = FastestSettings::default();
+    if let Some(safety) = t.safety {
+        settings.safety = positive_at_most("timing.safety", safety, 1.0, "")?;
+    }
+    if let Some(speed) = t.max_pen_speed {
+        settings.max_pen_speed = Some(positive_at_most(
+            "timing.max_pen_speed",
+            speed,
+            limits::MAX_SPEED_M_S,
+            " m/s",
+        )?);
+    }
+    if let Some(acceleration) = t.max_pen_acceleration {
+        settings.max_pen_acceleration = Some(positive_at_most(
+            "timing.max_pen_acceleration",
+            acceleration,
+            limits::MAX_ACCELERATION_M_S2,
+            " m/s^2",
+        )?);
+    }
+    // Speed timing samples the fastest at its rate; per segment, each segment keeps its
+    // step count.
+    let by_speed = t.speed.is_some() || t.acceleration.is_some() || t.rate.is_some();
+    settings.rate = by_speed.then(|| t.rate.unwrap_or(100.0));
+    Ok(Some(settings))
 }

@@ -68,7 +68,7 @@ use crate::task::wall::reach::WallPlacement;
 use std::ops::ControlFlow;
 
 pub mod spike;
-mod stencil;
+pub(crate) mod stencil;
 mod task;
 
 use stencil::{three_point_weights, Stencil};
@@ -100,31 +100,23 @@ fn nodes(schedule: &Schedule) -> impl Iterator<Item = Node> + '_ {
         leave_dt: segments[0].dt(),
         arrive_dt: segments[0].dt(),
     };
-    std::iter::once(first).chain(segments.iter().enumerate().flat_map(move |(k, seg)| {
-        (1..=seg.steps).map(move |j| {
-            // The last sample ends exactly at `duration` (d * n / n may be an ulp off), so it
-            // is exactly the next segment's start time and sample times never go back.
-            let local = if j == seg.steps {
-                seg.duration
-            } else {
-                seg.duration * j as f64 / seg.steps as f64
-            };
-            let (leave_segment, leave_local) = if j < seg.steps || k == last {
-                (k, local)
-            } else {
-                (k + 1, 0.0)
-            };
-            Node {
-                time: seg.start_time + local,
-                label: k + 1,
-                arrive_segment: k,
-                arrive_local: local,
-                leave_segment,
-                leave_local,
-                leave_dt: segments[leave_segment].dt(),
-                arrive_dt: seg.dt(),
-            }
-        })
+    std::iter::once(first).chain(schedule.sample_points().map(move |(k, local)| {
+        let seg = &segments[k];
+        let (leave_segment, leave_local) = if local < seg.duration || k == last {
+            (k, local)
+        } else {
+            (k + 1, 0.0)
+        };
+        Node {
+            time: seg.start_time + local,
+            label: k + 1,
+            arrive_segment: k,
+            arrive_local: local,
+            leave_segment,
+            leave_local,
+            leave_dt: segments[leave_segment].dt(),
+            arrive_dt: seg.dt(),
+        }
     }))
 }
 

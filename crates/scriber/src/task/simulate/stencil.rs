@@ -20,7 +20,7 @@ pub(super) enum Stencil {
 /// Weights of the first and second derivative at `offsets[at]` (= 0) of the quadratic
 /// through three samples at times `offsets` (relative to the sample): the non-uniform
 /// three-point formulas, exact for quadratics.
-pub(super) fn three_point_weights(offsets: [f64; 3], at: usize) -> ([f64; 3], [f64; 3]) {
+pub(crate) fn three_point_weights(offsets: [f64; 3], at: usize) -> ([f64; 3], [f64; 3]) {
     let x = offsets[at];
     let mut first = [0.0; 3];
     let mut second = [0.0; 3];
