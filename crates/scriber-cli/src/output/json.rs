@@ -50,7 +50,63 @@ pub struct SummaryJson<'a> {
     /// Typed, each once: broken limits are detailed under `violations` already.
     warnings_typed: Vec<&'a Warning>,
     notes: &'a [String],
+    /// With `timing.fastest = true`: how the timing was found and what binds it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    fastest: Option<FastestJson>,
     compute_seconds: f64,
+}
+
+/// `fastest` in `summary.json`.
+#[derive(Serialize)]
+struct FastestJson {
+    duration_s: f64,
+    /// At the scenario's own timing, along whose joint path the fastest was found.
+    reference_duration_s: f64,
+    speed_up: f64,
+    safety: f64,
+    passes: usize,
+    /// Every sample within every limit times `safety` (else the verdict says where).
+    within_limits: bool,
+    /// (grid point, limit) pairs the checks tightened, and the smallest factor.
+    tightened_points: usize,
+    tightest_factor: f64,
+    /// How long each limit binds, longest first.
+    binding: Vec<BindingJson>,
+    unbound_s: f64,
+}
+
+#[derive(Serialize)]
+struct BindingJson {
+    /// `speed`, `acceleration`, `torque`, `pen-speed`, `pen-acceleration`.
+    limit: &'static str,
+    /// 1-based; `null` for the pen's limits.
+    joint: Option<usize>,
+    seconds: f64,
+}
+
+impl FastestJson {
+    fn new(fastest: &scriber::task::fastest::Fastest) -> FastestJson {
+        FastestJson {
+            duration_s: fastest.duration(),
+            reference_duration_s: fastest.reference_duration,
+            speed_up: fastest.reference_duration / fastest.duration(),
+            safety: fastest.safety,
+            passes: fastest.passes,
+            within_limits: fastest.within,
+            tightened_points: fastest.tightened,
+            tightest_factor: fastest.tightest,
+            binding: fastest
+                .binding_time
+                .iter()
+                .map(|(limit, seconds)| BindingJson {
+                    limit: limit.kind(),
+                    joint: limit.joint().map(|j| j + 1),
+                    seconds: *seconds,
+                })
+                .collect(),
+            unbound_s: fastest.unbound_time,
+        }
+    }
 }
 
 impl<'a> SummaryJson<'a> {
@@ -117,6 +173,7 @@ impl<'a> SummaryJson<'a> {
             warnings: summary.all_warnings().iter().map(ToString::to_string).collect(),
             warnings_typed: summary.warnings.iter().collect(),
             notes: &scenario.notes,
+            fastest: scenario.fastest.as_ref().map(FastestJson::new),
             compute_seconds: run.compute_seconds,
         }
     }

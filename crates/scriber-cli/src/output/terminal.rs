@@ -29,6 +29,11 @@ pub fn print_summary(run: &DrawRun) {
     for line in run.verdict_lines() {
         println!("{line}");
     }
+    if let Some(fastest) = &scenario.fastest {
+        for line in fastest_lines(fastest) {
+            println!("{line}");
+        }
+    }
     println!();
     println!(
         "{:>5} {:>10} {:>10} {:>10} {:>10} {:>10} {:>8} {:>10} {:>6}",
@@ -139,4 +144,39 @@ fn print_rate_table(
         );
     }
     println!();
+}
+
+/// What the fastest timing found: its duration against the scenario's own, and how long
+/// each limit binds.
+pub fn fastest_lines(fastest: &scriber::task::fastest::Fastest) -> Vec<String> {
+    let duration = fastest.duration();
+    let mut lines = vec![format!(
+        "fastest timing: {duration:.3} s, {:.1}x the speed of the scenario's own timing ({:.3} s), every limit \
+         times {} ({} pass{}{})",
+        fastest.reference_duration / duration,
+        fastest.reference_duration,
+        fastest.safety,
+        fastest.passes,
+        if fastest.passes == 1 { "" } else { "es" },
+        if fastest.within {
+            String::new()
+        } else {
+            ": some samples still over a limit, see the warnings".to_string()
+        }
+    )];
+    let share = |seconds: f64| 100.0 * seconds / duration;
+    let mut parts: Vec<String> = fastest
+        .binding_time
+        .iter()
+        .map(|(limit, seconds)| format!("{} {seconds:.3} s ({:.0}%)", limit.describe(), share(*seconds)))
+        .collect();
+    if share(fastest.unbound_time) >= 0.5 {
+        parts.push(format!(
+            "none {:.3} s ({:.0}%)",
+            fastest.unbound_time,
+            share(fastest.unbound_time)
+        ));
+    }
+    lines.push(format!("  binding: {}", parts.join(", ")));
+    lines
 }

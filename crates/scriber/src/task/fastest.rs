@@ -46,9 +46,9 @@ use crate::model::{Data, Model};
 use crate::spatial::rotation::orientation_error;
 use crate::task::ik::SolveScratch;
 use crate::task::simulate::stencil::three_point_weights;
-use nalgebra::Vector6;
 use crate::task::simulate::{simulate, Dynamics, Task};
 use crate::task::timing::{passes_through, Schedule, SegmentTiming};
+use nalgebra::Vector6;
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
@@ -141,7 +141,7 @@ impl Limit {
 }
 
 /// One grid point of the profile.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct ProfilePoint {
     /// Time, s.
     pub time: f64,
@@ -149,6 +149,9 @@ pub struct ProfilePoint {
     pub speed: f64,
     /// The limit used most here, when within [`BINDING`] of it; `None` where none is.
     pub binding: Option<Limit>,
+    /// The joint torques the profile was solved for here, `a u + b x + c` (N m; NaN for a
+    /// joint with no rating, whose torque is not a constraint).
+    pub torque: Vec<f64>,
 }
 
 /// The fastest timing and how it was found.
@@ -265,7 +268,10 @@ pub fn fastest(task: &Task, settings: &FastestSettings) -> Result<Fastest> {
         problem,
     };
     if !(settings.safety > 0.0 && settings.safety <= 1.0) {
-        return Err(fail(format!("the safety factor must be > 0 and at most 1, got {}", show(settings.safety))));
+        return Err(fail(format!(
+            "the safety factor must be > 0 and at most 1, got {}",
+            show(settings.safety)
+        )));
     }
     check_something_limits(task, settings).map_err(fail)?;
     let reference = &task.schedule;
@@ -280,8 +286,9 @@ pub fn fastest(task: &Task, settings: &FastestSettings) -> Result<Fastest> {
                 let own = reference.segments[k].steps;
                 match (settings.rate, knot) {
                     (Some(rate), Some((s, v))) => {
-                        let duration: f64 =
-                            (0..s.len() - 1).map(|i| 2.0 * (s[i + 1] - s[i]) / (v[i] + v[i + 1])).sum();
+                        let duration: f64 = (0..s.len() - 1)
+                            .map(|i| 2.0 * (s[i + 1] - s[i]) / (v[i] + v[i + 1]))
+                            .sum();
                         own.max((duration * rate).ceil() as usize)
                     }
                     _ => own,
@@ -317,7 +324,8 @@ pub fn fastest(task: &Task, settings: &FastestSettings) -> Result<Fastest> {
         })?;
         if over.is_empty() || passes == MAX_PASSES {
             let solved_pieces = solved.iter().map(|&p| &pieces[p]);
-            let (profile, binding_time, unbound_time) = binding_profile(solved_pieces, &profiles, &run.schedule);
+            let (profile, binding_time, unbound_time) =
+                binding_profile(solved_pieces, &profiles, &run.schedule);
             let tightened = pieces.iter().map(|p| p.tighten.len()).sum();
             let tightest = pieces
                 .iter()
@@ -414,7 +422,9 @@ fn sample_excess(model: &Model, sample: &crate::task::simulate::Sample, safety: 
 /// Why no timing could be fastest: nothing bounds the speed.
 fn check_something_limits(task: &Task, settings: &FastestSettings) -> std::result::Result<(), String> {
     let joints = task.model.joints();
-    let joint_limit = joints.iter().any(|j| j.max_velocity.is_some() || j.max_acceleration.is_some());
+    let joint_limit = joints
+        .iter()
+        .any(|j| j.max_velocity.is_some() || j.max_acceleration.is_some());
     let torque = task.dynamics == Dynamics::Full && joints.iter().any(|j| j.max_torque.is_some());
     if joint_limit || torque || settings.max_pen_speed.is_some() {
         return Ok(());
@@ -602,15 +612,23 @@ fn path_derivatives(grid: &[GridPoint], n: usize) -> Vec<(Vec<f64>, Vec<f64>)> {
             };
             let offsets = [0, 1, 2].map(|d| grid[lo + d].s - grid[i].s);
             let (w1, w2) = three_point_weights(offsets, at);
-            let first = (0..n).map(|j| (0..3).map(|d| w1[d] * grid[lo + d].q[j]).sum()).collect();
-            let second = (0..n).map(|j| (0..3).map(|d| w2[d] * grid[lo + d].q[j]).sum()).collect();
+            let first = (0..n)
+                .map(|j| (0..3).map(|d| w1[d] * grid[lo + d].q[j]).sum())
+                .collect();
+            let second = (0..n)
+                .map(|j| (0..3).map(|d| w2[d] * grid[lo + d].q[j]).sum())
+                .collect();
             (first, second)
         })
         .collect()
 }
 
 /// Fills a piece's constraints and solves it: `x` at the grid points and `u` between.
-fn solve_piece(piece: &mut Piece, task: &Task, settings: &FastestSettings) -> std::result::Result<topp::Profile, String> {
+fn solve_piece(
+    piece: &mut Piece,
+    task: &Task,
+    settings: &FastestSettings,
+) -> std::result::Result<topp::Profile, String> {
     let model: &Model = &task.model;
     let n = model.dof();
     let mut data = Data::new(model);
@@ -661,16 +679,22 @@ fn solve_piece(piece: &mut Piece, task: &Task, settings: &FastestSettings) -> st
             if let Some(acc) = joint.max_acceleration {
                 let limit = Limit::Acceleration(j);
                 let bound = settings.safety * acc;
-                point.rows.push(Row::new(limit, dq[j], ddq[j], 0.0, bound, factor(limit)));
+                point
+                    .rows
+                    .push(Row::new(limit, dq[j], ddq[j], 0.0, bound, factor(limit)));
             }
             if let Some(tau) = joint.max_torque {
                 let limit = Limit::Torque(j);
                 let bound = settings.safety * tau;
-                point.rows.push(Row::new(limit, a[j], b[j], c[j], bound, factor(limit)));
+                point
+                    .rows
+                    .push(Row::new(limit, a[j], b[j], c[j], bound, factor(limit)));
             }
         }
         if let Some(v) = settings.max_pen_speed {
-            point.caps.push((Limit::PenSpeed, (scale(Limit::PenSpeed) * v).powi(2)));
+            point
+                .caps
+                .push((Limit::PenSpeed, (scale(Limit::PenSpeed) * v).powi(2)));
         }
         if let Some(acc) = settings.max_pen_acceleration {
             let limit = Limit::PenAcceleration;
@@ -804,6 +828,12 @@ fn binding_profile<'a>(
         for (i, point) in piece.grid.iter().enumerate() {
             let x = profile.x[i].max(0.0);
             let u = profile.u[i.min(m - 2)];
+            let mut torque = vec![f64::NAN; point.q.len()];
+            for r in &point.rows {
+                if let Limit::Torque(j) = r.limit {
+                    torque[j] = r.a * u + r.b * x + r.c;
+                }
+            }
             let mut best: Option<(Limit, f64)> = None;
             let mut consider = |limit: Limit, share: f64| {
                 if best.is_none_or(|(_, b)| share > b) {
@@ -811,7 +841,14 @@ fn binding_profile<'a>(
                 }
             };
             for r in &point.rows {
-                consider(r.limit, (r.a * u + r.b * x + r.c).abs() / r.bound);
+                // The share of the room the profile had (tightened, where the checks did).
+                let value = r.a * u + r.b * x + r.c;
+                let share = if value >= r.c {
+                    (value - r.c) / (r.upper - r.c)
+                } else {
+                    (value - r.c) / (r.lower - r.c)
+                };
+                consider(r.limit, share);
             }
             for &(limit, cap) in &point.caps {
                 let share = if limit == Limit::PenAcceleration {
@@ -826,6 +863,7 @@ fn binding_profile<'a>(
                 time: start + profile.time[i],
                 speed: x.sqrt(),
                 binding,
+                torque,
             });
             if i + 1 < m {
                 let span = profile.time[i + 1] - profile.time[i];
@@ -840,4 +878,3 @@ fn binding_profile<'a>(
     binding_time.sort_by(|a, b| b.1.total_cmp(&a.1));
     (points, binding_time, unbound)
 }
-

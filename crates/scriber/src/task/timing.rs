@@ -208,13 +208,26 @@ impl SegmentTiming {
     /// fewer than two, arc lengths that do not increase from 0 to `length`, a negative or
     /// non-finite speed, two neighbouring knots at rest, no steps, or a duration over the
     /// limit.
-    pub fn tabulated(start_time: f64, length: f64, steps: usize, s: Vec<f64>, v: Vec<f64>) -> Result<SegmentTiming> {
+    pub fn tabulated(
+        start_time: f64,
+        length: f64,
+        steps: usize,
+        s: Vec<f64>,
+        v: Vec<f64>,
+    ) -> Result<SegmentTiming> {
         let fail = |problem: String| Err(bad("timing.fastest", problem));
         if s.len() < 2 || s.len() != v.len() {
-            return fail(format!("a tabulated law needs two knots or more with a speed each, got {} and {}", s.len(), v.len()));
+            return fail(format!(
+                "a tabulated law needs two knots or more with a speed each, got {} and {}",
+                s.len(),
+                v.len()
+            ));
         }
         if s[0] != 0.0 || (s[s.len() - 1] - length).abs() > 1e-9 * length.max(1.0) {
-            return fail(format!("the knots must run from 0 to the segment's length {} m", show(length)));
+            return fail(format!(
+                "the knots must run from 0 to the segment's length {} m",
+                show(length)
+            ));
         }
         if steps == 0 {
             return fail("a segment needs one step or more".into());
@@ -223,7 +236,8 @@ impl SegmentTiming {
         t.push(0.0);
         for i in 0..s.len() - 1 {
             let (ds, sum) = (s[i + 1] - s[i], v[i] + v[i + 1]);
-            if !(ds > 0.0 && v[i] >= 0.0 && v[i + 1] >= 0.0 && sum > 0.0 && ds.is_finite() && sum.is_finite()) {
+            if !(ds > 0.0 && v[i] >= 0.0 && v[i + 1] >= 0.0 && sum > 0.0 && ds.is_finite() && sum.is_finite())
+            {
                 return fail(format!(
                     "knot {}: arc lengths must increase and speeds be finite, >= 0 and not both 0 (s {} to {} m, v {} and {} m/s)",
                     i + 1,
@@ -237,7 +251,11 @@ impl SegmentTiming {
         }
         let duration = t[t.len() - 1];
         if !(duration <= MAX_DURATION_S) {
-            return fail(format!("a segment would take {} s, more than the limit of {} s", show(duration), show(MAX_DURATION_S)));
+            return fail(format!(
+                "a segment would take {} s, more than the limit of {} s",
+                show(duration),
+                show(MAX_DURATION_S)
+            ));
         }
         Ok(SegmentTiming {
             start_time,

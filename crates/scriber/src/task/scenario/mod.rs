@@ -341,6 +341,19 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
     };
     if let Some(settings) = fastest_settings {
         let found = fastest(&scenario.task, &settings)?;
+        let model = &scenario.task.model;
+        let accelerations = model.joints().iter().any(|j| j.max_acceleration.is_some());
+        if scenario.task.dynamics == Dynamics::QuasiStatic
+            && !accelerations
+            && settings.max_pen_acceleration.is_none()
+        {
+            scenario.notes.push(
+                "timing.fastest: with quasi-static torques and no joint acceleration limits only joint \
+                 speeds limit the timing, and the pen changes speed within a grid step; give \
+                 dynamics = \"full\", [limits] max_acceleration or timing.max_pen_acceleration"
+                    .into(),
+            );
+        }
         scenario.task.schedule = found.schedule.clone();
         scenario.fastest = Some(found);
     }

@@ -2,4 +2,5 @@
 
 mod corners;
 mod dynamics;
+mod fastest;
 mod spikes;
