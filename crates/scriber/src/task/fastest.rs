@@ -200,6 +200,78 @@ impl Fastest {
     }
 }
 
+/// One piece's time-optimal problem as the first pass poses it (before any check tightens
+/// a limit): what an independent TOPP-RA code needs to solve the same problem.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PieceProblem {
+    /// Arc length from the piece's start at each grid point, m.
+    pub grid: Vec<f64>,
+    /// The joints at each grid point, and their first and second derivatives in the arc
+    /// length (the three-point formulas).
+    pub q: Vec<Vec<f64>>,
+    /// `q'(s)`.
+    pub dq: Vec<Vec<f64>>,
+    /// `q''(s)`.
+    pub ddq: Vec<Vec<f64>>,
+    /// The torque rows at each grid point (joints with a rating), `a u + b x + c` within
+    /// their limits, safety included.
+    pub torque: Vec<Vec<topp::Linear>>,
+    /// The squared speed each grid point allows (joint speed limits and pen caps).
+    pub x_max: Vec<f64>,
+    /// The profile the first pass found.
+    pub profile: topp::Profile,
+}
+
+/// The first pass's problems and profiles, piece by piece (see [`PieceProblem`]); pieces of
+/// no length are left out.
+///
+/// # Errors
+/// As [`fastest`].
+pub fn first_pass(task: &Task, settings: &FastestSettings) -> Result<Vec<PieceProblem>> {
+    let fail = |problem: String| Error::InvalidScenario {
+        field: "timing.fastest".into(),
+        problem,
+    };
+    check_something_limits(task, settings).map_err(fail)?;
+    let mut pieces = reference_pieces(task)?;
+    let n = task.model.dof();
+    let mut out = Vec::new();
+    for piece in pieces.iter_mut().filter(|p| p.length > 0.0) {
+        let profile = solve_piece(piece, task, settings).map_err(fail)?;
+        let (dq, ddq) = path_derivatives(&piece.grid, n).into_iter().unzip();
+        out.push(PieceProblem {
+            grid: piece.grid.iter().map(|p| p.s).collect(),
+            q: piece.grid.iter().map(|p| p.q.clone()).collect(),
+            dq,
+            ddq,
+            torque: piece
+                .grid
+                .iter()
+                .map(|p| {
+                    p.rows
+                        .iter()
+                        .filter(|r| matches!(r.limit, Limit::Torque(_)))
+                        .map(|r| topp::Linear {
+                            a: r.a,
+                            b: r.b,
+                            c: r.c,
+                            lower: r.lower,
+                            upper: r.upper,
+                        })
+                        .collect()
+                })
+                .collect(),
+            x_max: piece
+                .grid
+                .iter()
+                .map(|p| p.caps.iter().map(|c| c.1).fold(f64::INFINITY, f64::min))
+                .collect(),
+            profile,
+        });
+    }
+    Ok(out)
+}
+
 /// One constraint row of a grid point: `lower <= a u + b x + c <= upper`, the limit
 /// being `bound` (`-bound <= .. <= bound` unless tightened).
 #[derive(Debug, Clone, Copy)]

@@ -13,4 +13,5 @@ mod jacobian;
 mod kinematics;
 mod rnea;
 mod static_torque;
+mod topp_drawings;
 mod topp_reference;
