@@ -109,6 +109,9 @@ impl DrawConfig {
         if self.plots {
             // `shape.svg/png`: each figure in both formats.
             files.extend([names::SHAPE_SVG, names::TORQUES_SVG].map(|svg| format!("{svg}/png")));
+            if self.scenario.fastest.is_some() {
+                files.push(format!("{}/png", names::SPEED_SVG));
+            }
         }
         if self.report {
             files.push(names::REPORT.to_string());

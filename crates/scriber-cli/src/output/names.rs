@@ -12,18 +12,24 @@ pub const SHAPE_PNG: &str = "shape.png";
 pub const TORQUES_SVG: &str = "torques.svg";
 /// The joint torques, as a picture.
 pub const TORQUES_PNG: &str = "torques.png";
+/// The fastest timing's pen speed by binding limit (`timing.fastest = true` only).
+pub const SPEED_SVG: &str = "speed.svg";
+/// The same, as a picture.
+pub const SPEED_PNG: &str = "speed.png";
 /// The HTML report ([`report`](super::report)).
 pub const REPORT: &str = "report.html";
 
 /// Every name a draw run writes. Anything else in the output folder is the user's and is
 /// carried over to the new set ([`set`](super::set)).
-pub const ALL: [&str; 7] = [
+pub const ALL: [&str; 9] = [
     TRAJECTORY,
     SUMMARY,
     SHAPE_SVG,
     SHAPE_PNG,
     TORQUES_SVG,
     TORQUES_PNG,
+    SPEED_SVG,
+    SPEED_PNG,
     REPORT,
 ];
 

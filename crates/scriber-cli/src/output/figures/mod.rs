@@ -17,6 +17,8 @@
 //! - `torques.rs`: the joint-torque figure, [`write_torques`], with its input [`TorquePlot`]
 //!   made of [`Series`].
 //! - `shape.rs`: the shape figure, [`write_shape`], with its input [`ShapePlot`].
+//! - `speed.rs`: the fastest timing's pen speed by binding limit, [`write_speed`], with its
+//!   input [`SpeedPlot`].
 //! - `recorder.rs`: [`FigureRecorder`], what the figures keep while a run streams its samples,
 //!   and the two figures of the finished run.
 //! - `chart/`, the toolkit both figures are drawn with: the font, text sizes and colours
@@ -28,10 +30,12 @@
 pub mod chart;
 mod recorder;
 mod shape;
+mod speed;
 #[cfg(test)]
 mod tests;
 mod torques;
 
 pub use recorder::FigureRecorder;
 pub use shape::{write_shape, ShapePlot};
+pub use speed::{write_speed, SpeedPlot};
 pub use torques::{write_torques, Series, TorquePlot};

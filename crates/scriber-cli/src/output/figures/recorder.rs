@@ -2,7 +2,7 @@
 //! wall, at every torque bucket's ends and every change of the pen), and the figures of the
 //! finished run.
 
-use super::{write_shape, write_torques, Series, ShapePlot, TorquePlot};
+use super::{write_shape, write_speed, write_torques, Series, ShapePlot, SpeedPlot, TorquePlot};
 use crate::output::decimate::TorqueEnvelope;
 use crate::output::names;
 use anyhow::Result;
@@ -137,6 +137,22 @@ impl FigureRecorder {
                 stroke_starts: &stroke_start_times,
             },
         )?;
+        if let Some(fastest) = &scenario.fastest {
+            let title = format!(
+                "{} on {}: fastest timing, {:.3} s, pen speed by binding limit",
+                scenario.name,
+                task.model.name(),
+                fastest.duration()
+            );
+            write_speed(
+                &out.join(names::SPEED_SVG),
+                &out.join(names::SPEED_PNG),
+                &SpeedPlot {
+                    title: &title,
+                    profile: &fastest.profile,
+                },
+            )?;
+        }
         Ok(())
     }
 }
