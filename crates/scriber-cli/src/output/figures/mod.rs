@@ -37,5 +37,5 @@ mod torques;
 
 pub use recorder::FigureRecorder;
 pub use shape::{write_shape, ShapePlot};
-pub use speed::{write_speed, SpeedPlot};
+pub use speed::{speed_svg, write_speed, SpeedPlot};
 pub use torques::{write_torques, Series, TorquePlot};

@@ -61,6 +61,24 @@ pub fn write_speed(svg_path: &Path, png_path: &Path, plot: &SpeedPlot) -> Result
     })
 }
 
+/// The figure as SVG text, for the report.
+///
+/// # Errors
+/// An empty profile, or a drawing error.
+pub fn speed_svg(plot: &SpeedPlot) -> Result<String> {
+    ensure_fonts()?;
+    let fig = prepare(plot)?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        fig.draw(&root, false)
+            .map_err(|e| anyhow::anyhow!("rendering the speed plot failed: {e}"))?;
+        root.present()
+            .map_err(|e| anyhow::anyhow!("rendering the speed plot failed: {e}"))?;
+    }
+    Ok(svg)
+}
+
 fn prepare(plot: &SpeedPlot) -> Result<SpeedFigure> {
     let profile = plot.profile;
     if profile.len() < 2 {

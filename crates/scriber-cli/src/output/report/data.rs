@@ -36,6 +36,18 @@ pub struct ReportData {
     pub wall_path: WallPath,
     /// The 3D replay.
     pub replay: Replay,
+    /// With `timing.fastest = true`: what the fastest timing found.
+    pub fastest: Option<FastestSection>,
+}
+
+/// The report's fastest-timing section.
+#[derive(Debug, Clone, Serialize)]
+pub struct FastestSection {
+    /// `(item, value)` rows: the duration against the scenario's own, each limit's binding
+    /// time.
+    pub rows: Vec<(String, String)>,
+    /// The pen speed by binding limit, as SVG ([`crate::output::figures::speed_svg`]).
+    pub svg: String,
 }
 
 /// The per-joint statistics and the checks of a run.
