@@ -802,33 +802,49 @@ fn solve_piece(
         .collect();
     let profile = topp::time_optimal(&grid, &constraints, &x_max).map_err(|e| match e {
         topp::ToppError::Infeasible { index } => {
-            let point = &piece.grid[index];
-            let over = point
-                .rows
-                .iter()
-                .find(|r| r.c.abs() > r.bound)
-                .map(|r| {
+            // The first point where a limit is over even at rest says more than where the
+            // backward pass gave up.
+            let at_rest = piece.grid.iter().find_map(|p| {
+                p.rows
+                    .iter()
+                    .find(|r| !(r.lower <= r.c && r.c <= r.upper))
+                    .map(|r| (p, *r))
+            });
+            match at_rest {
+                Some((point, r)) => {
+                    let unit = r.limit.joint().map_or("", |j| model.joints()[j].kind.effort_unit());
+                    let scaled = if settings.safety < 1.0 {
+                        format!(" (the limit times timing.safety = {})", settings.safety)
+                    } else {
+                        String::new()
+                    };
                     format!(
-                        ": {} is {} at rest, over its limit {}",
+                        "no timing keeps every limit: {} is {:.2} {unit} at rest, from gravity and the wall's push, at \
+                         t = {:.3} s of the scenario's own timing (segment {}), beyond {:.2} {unit}{scaled}",
                         r.limit.describe(),
-                        show(r.c.abs()),
-                        show(r.bound)
+                        r.c,
+                        point.time,
+                        point.segment + 1,
+                        r.bound
                     )
-                })
-                .unwrap_or_default();
-            format!(
-                "no timing keeps every limit at t = {} s of the scenario's own timing (segment {}){over}",
-                show(point.time),
-                point.segment + 1
-            )
+                }
+                None => {
+                    let point = &piece.grid[index];
+                    format!(
+                        "no timing keeps every limit at t = {:.3} s of the scenario's own timing (segment {}): the limits there leave no speed from which the path can still stop in time",
+                        point.time,
+                        point.segment + 1
+                    )
+                }
+            }
         }
         other => other.to_string(),
     })?;
     if let Some(i) = profile.x.iter().position(|x| !x.is_finite()) {
         return Err(format!(
-            "nothing limits the speed at t = {} s of the scenario's own timing (segment {}): no joint moves \
+            "nothing limits the speed at t = {:.3} s of the scenario's own timing (segment {}): no joint moves \
              there that has a speed limit; give timing.max_pen_speed",
-            show(piece.grid[i].time),
+            piece.grid[i].time,
             piece.grid[i].segment + 1
         ));
     }

@@ -9,6 +9,8 @@
 //!   `(right, up)`, m); the links' [`clearance`] to it; the early out-of-[`reach`] check.
 //! - [`timing`]: how fast each segment is traced (the report's constant speed per segment,
 //!   or a trapezoidal speed profile), and where the samples fall.
+//! - [`fastest`]: the fastest timing within the arm's limits (TOPP-RA along the joint path,
+//!   then checked by the simulation).
 //! - [`ik`]: the damped least-squares solve the motion uses, and multi-start inverse
 //!   kinematics for the start pose.
 //! - [`redundancy`]: what arms with more than six joints do with their spare freedom.

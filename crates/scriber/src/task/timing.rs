@@ -250,7 +250,7 @@ impl SegmentTiming {
             t.push(t[i] + 2.0 * ds / sum);
         }
         let duration = t[t.len() - 1];
-        if !(duration <= MAX_DURATION_S) {
+        if !(..=MAX_DURATION_S).contains(&duration) {
             return fail(format!(
                 "a segment would take {} s, more than the limit of {} s",
                 show(duration),
@@ -728,6 +728,49 @@ mod tests {
                 end: [length, 0.0],
             }],
             file_order_travel: 0.0,
+        }
+    }
+
+    /// A tabulated law (the fastest timing's) is constant acceleration between knots: it
+    /// passes every knot at its speed at the time `2 ds / (v0 + v1)` gives, the speed is the
+    /// derivative of the arc length and the acceleration that of the speed (central
+    /// differences), and it ends exactly at the length. Knots that make no law are refused.
+    #[test]
+    fn a_tabulated_law_passes_its_knots_and_integrates() {
+        let (s, v) = (vec![0.0, 0.01, 0.03, 0.04], vec![0.0, 0.2, 0.3, 0.0]);
+        let seg = SegmentTiming::tabulated(1.5, 0.04, 50, s.clone(), v.clone()).unwrap();
+        let times = [0.0, 0.1, 0.1 + 0.08, 0.1 + 0.08 + 0.2 / 3.0];
+        assert!((seg.duration - times[3]).abs() < 1e-15, "{}", seg.duration);
+        for k in 0..4 {
+            let (at, speed, _) = seg.progress(times[k]);
+            assert!(
+                (at - s[k]).abs() < 1e-15 && (speed - v[k]).abs() < 1e-14,
+                "knot {k}"
+            );
+        }
+        for k in 1..200 {
+            let t = seg.duration * k as f64 / 200.0;
+            let h = 1e-7;
+            let ds = (seg.progress(t + h).0 - seg.progress(t - h).0) / (2.0 * h);
+            assert!((ds - seg.progress(t).1).abs() < 1e-7, "t = {t}");
+            if times.iter().all(|&knot| (t - knot).abs() > 2.0 * h) {
+                let dv = (seg.progress(t + h).1 - seg.progress(t - h).1) / (2.0 * h);
+                assert!((dv - seg.progress(t).2).abs() < 1e-6, "t = {t}");
+            }
+        }
+        assert_eq!(seg.progress(seg.duration).0, 0.04);
+        assert_eq!(seg.end_speeds(), (0.0, 0.0));
+        for (s, v) in [
+            (vec![0.0], vec![0.0]),
+            (vec![0.0, 0.02, 0.04], vec![0.0, 0.0, 0.0]),
+            (vec![0.0, 0.03, 0.02, 0.04], vec![0.0, 0.1, 0.1, 0.0]),
+            (vec![0.0, 0.04], vec![0.0, f64::NAN]),
+            (vec![0.0, 0.05], vec![0.0, 0.1]),
+        ] {
+            assert!(
+                SegmentTiming::tabulated(0.0, 0.04, 10, s.clone(), v.clone()).is_err(),
+                "{s:?} {v:?}"
+            );
         }
     }
 

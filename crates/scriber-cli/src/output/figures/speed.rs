@@ -34,12 +34,15 @@ const UNBOUND_COLOR: RGBColor = RGBColor(160, 160, 160);
 /// where the binding limit changes).
 const MAX_POINTS: usize = 6000;
 
+/// Runs of `(time, speed)` points drawn in one colour.
+type Runs = Vec<Vec<(f64, f64)>>;
+
 struct SpeedFigure {
     title: String,
     x_range: (f64, f64),
     y_range: (f64, f64),
     /// (label, colour, runs of points).
-    classes: Vec<(String, RGBColor, Vec<Vec<(f64, f64)>>)>,
+    classes: Vec<(String, RGBColor, Runs)>,
 }
 
 /// Writes the figure as SVG to `svg_path` and PNG to `png_path`, atomically.
@@ -87,7 +90,7 @@ fn prepare(plot: &SpeedPlot) -> Result<SpeedFigure> {
     let every = profile.len().div_ceil(MAX_POINTS).max(1);
     // Labels in order of first appearance; each stretch from a point to the next takes the
     // point's binding.
-    let mut classes: Vec<(Option<scriber::task::fastest::Limit>, Vec<Vec<(f64, f64)>>)> = Vec::new();
+    let mut classes: Vec<(Option<scriber::task::fastest::Limit>, Runs)> = Vec::new();
     let mut current: Option<usize> = None;
     for (k, p) in profile.iter().enumerate() {
         let changes = k == 0 || profile[k - 1].binding != p.binding;

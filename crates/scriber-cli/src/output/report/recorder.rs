@@ -269,6 +269,60 @@ fn wall_plane(wall: &scriber::task::Wall, ideal_mm: &[[f64; 2]]) -> WallPlane {
     }
 }
 
+/// The fastest timing's rows and figure for the report.
+fn fastest_section(
+    scenario: &Scenario,
+    fastest: &scriber::task::fastest::Fastest,
+) -> super::data::FastestSection {
+    let duration = fastest.duration();
+    let mut rows = vec![(
+        "duration".to_string(),
+        format!(
+            "{duration:.3} s, {:.1}x the speed of the scenario's own timing ({:.3} s), every limit times {}",
+            fastest.reference_duration / duration,
+            fastest.reference_duration,
+            fastest.safety
+        ),
+    )];
+    for (limit, seconds) in &fastest.binding_time {
+        rows.push((
+            format!("{} binds", limit.describe()),
+            format!("{seconds:.3} s ({:.0}% of the time)", 100.0 * seconds / duration),
+        ));
+    }
+    if fastest.unbound_time >= 0.005 * duration {
+        rows.push((
+            "no limit binds".to_string(),
+            format!(
+                "{:.3} s ({:.0}% of the time)",
+                fastest.unbound_time,
+                100.0 * fastest.unbound_time / duration
+            ),
+        ));
+    }
+    rows.push((
+        "found in".to_string(),
+        format!(
+            "{} pass{} of the time-optimal profile and the simulation{}",
+            fastest.passes,
+            if fastest.passes == 1 { "" } else { "es" },
+            if fastest.within {
+                String::new()
+            } else {
+                "; some samples are still over a limit (see the warnings)".to_string()
+            }
+        ),
+    ));
+    let title = format!("{}: pen speed by binding limit", scenario.name);
+    // The page works without the figure: a rendering error leaves it out.
+    let svg = crate::output::figures::speed_svg(&crate::output::figures::SpeedPlot {
+        title: &title,
+        profile: &fastest.profile,
+    })
+    .unwrap_or_default();
+    super::data::FastestSection { rows, svg }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -437,58 +491,4 @@ mod tests {
         // The chain starts at the base.
         assert_eq!(&report.replay.chain[..3], &[0.0, 0.0, 0.0]);
     }
-}
-
-/// The fastest timing's rows and figure for the report.
-fn fastest_section(
-    scenario: &Scenario,
-    fastest: &scriber::task::fastest::Fastest,
-) -> super::data::FastestSection {
-    let duration = fastest.duration();
-    let mut rows = vec![(
-        "duration".to_string(),
-        format!(
-            "{duration:.3} s, {:.1}x the speed of the scenario's own timing ({:.3} s), every limit times {}",
-            fastest.reference_duration / duration,
-            fastest.reference_duration,
-            fastest.safety
-        ),
-    )];
-    for (limit, seconds) in &fastest.binding_time {
-        rows.push((
-            format!("{} binds", limit.describe()),
-            format!("{seconds:.3} s ({:.0}% of the time)", 100.0 * seconds / duration),
-        ));
-    }
-    if fastest.unbound_time >= 0.005 * duration {
-        rows.push((
-            "no limit binds".to_string(),
-            format!(
-                "{:.3} s ({:.0}% of the time)",
-                fastest.unbound_time,
-                100.0 * fastest.unbound_time / duration
-            ),
-        ));
-    }
-    rows.push((
-        "found in".to_string(),
-        format!(
-            "{} pass{} of the time-optimal profile and the simulation{}",
-            fastest.passes,
-            if fastest.passes == 1 { "" } else { "es" },
-            if fastest.within {
-                String::new()
-            } else {
-                "; some samples are still over a limit (see the warnings)".to_string()
-            }
-        ),
-    ));
-    let title = format!("{}: pen speed by binding limit", scenario.name);
-    // The page works without the figure: a rendering error leaves it out.
-    let svg = crate::output::figures::speed_svg(&crate::output::figures::SpeedPlot {
-        title: &title,
-        profile: &fastest.profile,
-    })
-    .unwrap_or_default();
-    super::data::FastestSection { rows, svg }
 }

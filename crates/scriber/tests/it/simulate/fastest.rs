@@ -139,7 +139,8 @@ fn a_press_too_hard_even_at_rest_has_no_fastest_timing() {
     let error = board(&["contact.force=900"]).unwrap_err().to_string();
     assert!(
         error.contains("timing.fastest")
-            && error.contains("at rest, over its limit")
+            && error.contains("at rest")
+            && error.contains("beyond")
             && error.contains("torque"),
         "{error}"
     );
@@ -198,4 +199,34 @@ fn the_profile_predicts_the_run() {
     gaps.sort_by(f64::total_cmp);
     let median = gaps[gaps.len() / 2];
     assert!(median < 0.005, "median gap {median} of the rating");
+}
+
+/// A pen acceleration cap holds along the run's own law at every sample, tangentially and
+/// centripetally (`v^2 / R` on the 32-gon's blend arcs), and binds.
+#[test]
+fn a_pen_acceleration_cap_holds_and_binds() {
+    let scenario = board(&["timing.max_pen_acceleration=2.0"]).unwrap();
+    let fastest = scenario.fastest.as_ref().unwrap();
+    let (schedule, path) = (&scenario.task.schedule, &scenario.task.path);
+    let mut top: f64 = 0.0;
+    for (k, local) in schedule.sample_points() {
+        let (s, speed, along) = schedule.segments[k].progress(local);
+        let curvature = path.segments[k].at(s).curvature;
+        let across = curvature[0].hypot(curvature[1]) * speed * speed;
+        assert!(
+            along.abs() <= 2.0 * (1.0 + 1e-9),
+            "{along} m/s^2 along segment {k}"
+        );
+        assert!(across <= 2.0 * (1.0 + 1e-6), "{across} m/s^2 across segment {k}");
+        top = top.max(along.abs());
+    }
+    assert!(top > 1.99, "largest tangential acceleration {top}");
+    assert!(
+        fastest
+            .binding_time
+            .iter()
+            .any(|(limit, _)| *limit == Limit::PenAcceleration),
+        "{:?}",
+        fastest.binding_time
+    );
 }
