@@ -152,7 +152,12 @@ fn every_example_scenario_runs_and_writes_all_outputs() {
             run.output.status,
             stderr_of(&run.output)
         );
-        assert_outputs(run, &OUTPUTS);
+        if run.summary().contains_key("fastest") {
+            // The fastest timing adds its speed figure.
+            assert_outputs(run, &[&OUTPUTS[..], &["speed.svg", "speed.png"]].concat());
+        } else {
+            assert_outputs(run, &OUTPUTS);
+        }
     }
     // examples/report.toml is the built-in report scenario, written out: same numbers.
     let (_, report_file) = runs
@@ -375,4 +380,66 @@ fn draw_with_set_equals_draw_of_the_edited_file() {
 
     let refused = crate::common::run(crate::common::scriber().args(["draw", "--set", "contact.force=2"]));
     crate::common::assert_input_error(&refused, &["--set contact.force=2", "scenario file"]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The fastest timing
+
+/// `examples/fastest-whiteboard-ur5e.toml` passes `--strict`; `summary.json` says under
+/// `fastest` what the terminal says (the duration, the scenario's own, each binding limit
+/// with its 1-based joint), the binding times add up to the duration, every joint's use is at
+/// most the safety factor with one within 1% of it, and the report carries the section and
+/// the figure.
+#[test]
+fn the_fastest_example_reports_its_timing_and_what_binds() {
+    let run = draw_run(&[
+        &path_arg(&examples_dir().join("fastest-whiteboard-ur5e.toml")),
+        "--strict",
+    ]);
+    assert_success(&run.output);
+    let summary = run.summary();
+    let fastest = summary["fastest"].as_object().expect("a fastest object");
+    let (duration, own) = (
+        fastest["duration_s"].as_f64().unwrap(),
+        fastest["reference_duration_s"].as_f64().unwrap(),
+    );
+    assert_eq!(duration, summary["duration_s"].as_f64().unwrap());
+    assert!(duration < own && (fastest["speed_up"].as_f64().unwrap() - own / duration).abs() < 1e-12);
+    assert_eq!(fastest["safety"].as_f64(), Some(0.9));
+    assert_eq!(fastest["within_limits"], Value::Bool(true));
+    let binding = fastest["binding"].as_array().unwrap();
+    let bound: f64 = binding
+        .iter()
+        .map(|b| b["seconds"].as_f64().unwrap())
+        .sum::<f64>()
+        + fastest["unbound_s"].as_f64().unwrap();
+    assert!(
+        (bound - duration).abs() < 1e-9 * duration,
+        "{bound} of {duration} s"
+    );
+    for b in binding {
+        let joint = b["joint"].as_u64().expect("a joint's limit");
+        assert!((1..=6).contains(&joint), "{b}");
+        assert!(["speed", "torque"].contains(&b["limit"].as_str().unwrap()), "{b}");
+    }
+    let shares: Vec<f64> = ["torque_utilisation", "speed_utilisation"]
+        .iter()
+        .flat_map(|k| summary[*k].as_array().unwrap().iter().filter_map(Value::as_f64))
+        .collect();
+    let largest = shares.iter().copied().fold(0.0, f64::max);
+    assert!((0.891..=0.9).contains(&largest), "largest share {largest}");
+    let stdout = stdout_of(&run.output);
+    let first = &binding[0];
+    let named = format!("joint {} {}", first["joint"], first["limit"].as_str().unwrap());
+    assert!(
+        stdout.contains(&format!("fastest timing: {duration:.3} s")) && stdout.contains(&named),
+        "{stdout}"
+    );
+    let report = run.text("report.html");
+    // The page data escapes `<` (no `</script>` can end it early).
+    assert!(
+        report.contains("\"fastest\":{\"rows\"") && report.contains("\\u003csvg width"),
+        "no fastest section"
+    );
+    assert!(run.file("speed.png").starts_with(b"\x89PNG"));
 }

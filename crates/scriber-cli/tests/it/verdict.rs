@@ -274,6 +274,11 @@ fn every_example_keeps_its_ratings_at_its_headroom_force() {
             path.display()
         );
         let text = std::fs::read_to_string(&path).unwrap();
+        if summary.contains_key("fastest") {
+            // A fastest timing is found again at every force (slower when pressing harder),
+            // so its headroom is that of the motion at its own force only: no re-run checks it.
+            continue;
+        }
         let at_force = |f: f64| {
             let mut scenario: toml::Table = toml::from_str(&text).unwrap();
             let contact = scenario
