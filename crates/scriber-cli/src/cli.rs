@@ -29,6 +29,59 @@ pub enum Command {
     Place(PlaceArgs),
     /// Run a scenario over a grid of key values (`--vary`): one summary row a run, a heatmap.
     Sweep(SweepArgs),
+    /// Export a scenario's checked motion for a real robot: a URScript program, a ROS 2
+    /// JointTrajectory (YAML) or a joint trajectory CSV.
+    Export(ExportArgs),
+}
+
+/// The formats `scriber export` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExportFormat {
+    /// A URScript program for a Universal Robots controller: force mode while the pen is
+    /// down, servoj along the checked joint trajectory at the controller's rate.
+    Urscript,
+    /// A ROS 2 `trajectory_msgs/msg/JointTrajectory` as YAML.
+    Ros2Yaml,
+    /// The joint trajectory: time, positions, rates, accelerations, pen state.
+    Csv,
+}
+
+/// The UR controller generation, for its control rate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum UrController {
+    /// e-Series: 500 Hz.
+    ESeries,
+    /// CB3: 125 Hz.
+    Cb3,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// Scenario file (TOML).
+    pub scenario: PathBuf,
+    /// What to write.
+    #[arg(long = "to", value_enum)]
+    pub format: ExportFormat,
+    /// The file to write (replaced as a whole).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Sample rate of the written trajectory, Hz. Default: the run's own samples for csv and
+    /// ros2-yaml, the controller's rate for urscript.
+    #[arg(long, value_name = "HZ")]
+    pub rate: Option<f64>,
+    /// The UR controller (urscript): its control rate and the servoj period.
+    #[arg(long, value_enum, default_value = "e-series")]
+    pub controller: UrController,
+    /// Write the motion even when the verdict finds a broken limit.
+    #[arg(long)]
+    pub allow_infeasible: bool,
+    /// urscript: the robot's joint angles are the UR controller's (needed for a robot that
+    /// is not a catalog UR arm).
+    #[arg(long)]
+    pub assume_ur_angles: bool,
+    /// Set a scenario key, as `draw --set` does (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// What `scriber place` optimises.

@@ -8,6 +8,7 @@ mod cell;
 mod cli;
 mod draw;
 mod eval;
+mod export;
 mod output;
 mod place;
 mod robot;
@@ -26,6 +27,7 @@ fn main() -> ExitCode {
         cli::Command::Draw(draw_args) => draw::run(&draw_args),
         cli::Command::Place(place_args) => place::run(&place_args),
         cli::Command::Sweep(sweep_args) => sweep::run(&sweep_args),
+        cli::Command::Export(export_args) => export::run(&export_args),
     };
     match result {
         Ok(code) => code,
