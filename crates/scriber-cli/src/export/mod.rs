@@ -260,7 +260,7 @@ fn lifted(task: &Task, q: &[f64], height: f64) -> Result<Vec<f64>> {
     let model = &task.model;
     let mut data = Data::new(model);
     let mut scratch = SolveScratch::new(model.dof());
-    let start = algorithm::forward_kinematics(model, &mut data, q).clone();
+    let start = *algorithm::forward_kinematics(model, &mut data, q);
     let target = start.translation + task.wall.normal * height;
     let mut q = q.to_vec();
     let mut step = vec![0.0; q.len()];
