@@ -11,6 +11,7 @@ mod common;
 mod draw;
 mod errors_doc;
 mod eval;
+mod export;
 mod faults;
 mod outputs;
 mod place;
