@@ -123,7 +123,7 @@ fn check_ur_angles(model: &Model, assumed: bool) -> Result<()> {
     if assumed || is_catalog_ur(model) {
         return Ok(());
     }
-    let known: Vec<&str> = catalog::names().filter(|n| n.starts_with("ur")).collect();
+    let known = UR_ARMS;
     bail!(
         "--to urscript: the joint angles of {} are not known to be a UR controller's: scriber knows them for \
          its catalog UR arms ({}), whose DH tables are Universal Robots' own; if this robot's angles are the \
@@ -133,16 +133,22 @@ fn check_ur_angles(model: &Model, assumed: bool) -> Result<()> {
     )
 }
 
+/// The catalog arms with Universal Robots' own DH tables (`ur3-report` is the founding
+/// report's table, with other offsets and lengths: not the controller's angles).
+const UR_ARMS: [&str; 7] = ["ur3", "ur3e", "ur5", "ur5e", "ur10", "ur10e", "ur16e"];
+
 /// Whether `model`'s DH table is a catalog UR arm's (its tool aside).
 fn is_catalog_ur(model: &Model) -> bool {
+    if !UR_ARMS.contains(&model.name()) {
+        return false;
+    }
     let (Some(ours), Ok(theirs)) = (model.description(), catalog::load(model.name())) else {
         return false;
     };
     let Some(theirs) = theirs.description().cloned() else {
         return false;
     };
-    model.name().starts_with("ur")
-        && ours.joints.len() == theirs.joints.len()
+    ours.joints.len() == theirs.joints.len()
         && ours
             .joints
             .iter()

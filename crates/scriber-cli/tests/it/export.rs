@@ -201,3 +201,17 @@ fn urscript_needs_known_controller_angles() {
     assert_success(&out);
     assert!(dir.path().join("p.script").exists());
 }
+
+/// The founding report's UR3 has its own DH offsets: its angles are not the controller's.
+#[test]
+fn the_report_arm_is_not_taken_for_a_controller() {
+    let (out, _dir) = export(&[
+        "--to",
+        "urscript",
+        "--out",
+        "p.script",
+        &path_arg(&crate::common::examples_dir().join("report.toml")),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr_of(&out).contains("ur3-report"), "{}", stderr_of(&out));
+}
