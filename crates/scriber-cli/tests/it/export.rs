@@ -215,3 +215,32 @@ fn the_report_arm_is_not_taken_for_a_controller() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr_of(&out).contains("ur3-report"), "{}", stderr_of(&out));
 }
+
+/// The UR program of `tests/data/strokes.toml` for a CB3 (125 Hz) is the committed one
+/// (`tests/data/golden/strokes-cb3.script`), to the character: a change to the program's
+/// form, or to the motion, shows here. Regenerate with
+/// `scriber export crates/scriber-cli/tests/data/strokes.toml --to urscript --controller cb3 --out crates/scriber-cli/tests/data/golden/strokes-cb3.script`
+/// after checking the difference.
+#[test]
+fn the_ur_program_is_the_golden_one() {
+    let (out, dir) = export(&[
+        &path_arg(&fixture("strokes.toml")),
+        "--to",
+        "urscript",
+        "--controller",
+        "cb3",
+        "--out",
+        "p.script",
+    ]);
+    assert_success(&out);
+    let ours = std::fs::read_to_string(dir.path().join("p.script")).unwrap();
+    let golden = include_str!("../data/golden/strokes-cb3.script");
+    if ours != golden {
+        let line = ours.lines().zip(golden.lines()).position(|(a, b)| a != b);
+        panic!(
+            "the program differs from the golden one, first at line {:?}",
+            line.map(|l| l + 1)
+        );
+    }
+    assert!(ours.contains("t=0.008000,"), "125 Hz: an 8 ms period");
+}
