@@ -74,15 +74,7 @@ pub fn compare(a: &Model, b: &Model, options: &CompareOptions) -> Result<Compari
         });
     }
     let ranges = sampled_ranges(a, b)?;
-    let mut rng = <SplitMix64 as rand_core::SeedableRng>::seed_from_u64(options.seed);
-    let qs: Vec<Vec<f64>> = (0..options.samples)
-        .map(|_| {
-            ranges
-                .iter()
-                .map(|[lo, hi]| lo + (hi - lo) * unit(&mut rng))
-                .collect()
-        })
-        .collect();
+    let qs = sample_joints(&ranges, options.samples, options.seed);
     let mut data_a = Data::new(a);
     let targets: Vec<Transform> = qs
         .iter()
@@ -131,6 +123,20 @@ pub fn compare(a: &Model, b: &Model, options: &CompareOptions) -> Result<Compari
         inertials,
         joint_ratings,
     })
+}
+
+/// `samples` joint vectors drawn uniformly within `ranges` (one `[low, high]` a joint),
+/// reproducibly from `seed`.
+fn sample_joints(ranges: &[[f64; 2]], samples: usize, seed: u64) -> Vec<Vec<f64>> {
+    let mut rng = <SplitMix64 as rand_core::SeedableRng>::seed_from_u64(seed);
+    (0..samples)
+        .map(|_| {
+            ranges
+                .iter()
+                .map(|[lo, hi]| lo + (hi - lo) * unit(&mut rng))
+                .collect()
+        })
+        .collect()
 }
 
 /// The intersection of both models' limits, joint by joint.
@@ -256,6 +262,87 @@ mod tests {
 
     fn transform_of(p: &Placement) -> Transform {
         Transform::from_xyz_rpy(p.xyz, p.rpy)
+    }
+
+    /// Samples fill their ranges: every value within its joint's `[low, high]`, the smallest
+    /// and largest of 2000 within 1% of the range's ends, the mean within 3% of its middle
+    /// (a uniform draw's mean has a standard error of 0.0065 of the range at 2000); the same
+    /// seed gives the same samples.
+    #[test]
+    fn joint_samples_fill_their_ranges_uniformly() {
+        let ranges = [[-1.0, 2.0], [0.5, 0.6], [-3.0, -2.0]];
+        let qs = sample_joints(&ranges, 2000, 11);
+        assert_eq!(qs, sample_joints(&ranges, 2000, 11));
+        for (j, [lo, hi]) in ranges.iter().enumerate() {
+            let column: Vec<f64> = qs.iter().map(|q| q[j]).collect();
+            let (min, max) = column
+                .iter()
+                .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+            let mean = column.iter().sum::<f64>() / column.len() as f64;
+            let span = hi - lo;
+            assert!(
+                min >= *lo && max <= *hi,
+                "joint {j}: [{min}, {max}] outside [{lo}, {hi}]"
+            );
+            assert!(
+                min - lo < 0.01 * span && hi - max < 0.01 * span,
+                "joint {j}: [{min}, {max}]"
+            );
+            assert!(
+                (mean - 0.5 * (lo + hi)).abs() < 0.03 * span,
+                "joint {j}: mean {mean}"
+            );
+        }
+    }
+
+    /// The sampled ranges: the intersection of both models' limits; a half turn either way
+    /// for a revolute joint with none, 0.2 m for a prismatic one; limits that only touch are
+    /// one value, limits apart an error naming the 1-based joint.
+    #[test]
+    fn sampled_ranges_intersect_limits_and_name_the_joint_apart() {
+        let a = catalog::load("ur5e").unwrap();
+        let with = |limits: [Option<[f64; 2]>; 2]| {
+            rebuilt(&a, |joints, _, _| {
+                joints[0].limits = limits[0];
+                joints[1].limits = limits[1];
+            })
+        };
+        let b = with([None, Some([-1.0, 0.5])]);
+        let c = with([Some([-2.0, 0.0]), Some([0.5, 3.0])]);
+        let ranges = sampled_ranges(&b, &c).unwrap();
+        assert_eq!(ranges[0], [-2.0, 0.0]);
+        assert_eq!(ranges[1], [0.5, 0.5], "limits that touch");
+        let none = with([None, None]);
+        assert_eq!(
+            sampled_ranges(&none, &none).unwrap()[0],
+            [-std::f64::consts::PI, std::f64::consts::PI]
+        );
+        let slider = rebuilt(&a, |joints, _, _| {
+            joints[2].kind = crate::model::JointKind::Prismatic;
+            joints[2].limits = None;
+        });
+        assert_eq!(sampled_ranges(&slider, &slider).unwrap()[2], [-0.2, 0.2]);
+        let apart = with([None, Some([0.6, 3.0])]);
+        match sampled_ranges(&b, &apart) {
+            Err(Error::InvalidJoint { joint, .. }) => assert_eq!(joint, 2),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// Fewer than two samples are refused, two are enough; the ratings are listed by
+    /// 1-based joint.
+    #[test]
+    fn two_samples_are_enough_and_ratings_name_their_joints() {
+        let a = catalog::load("ur5e").unwrap();
+        for samples in [0, 1] {
+            assert!(
+                compare(&a, &a, &CompareOptions { samples, seed: 1 }).is_err(),
+                "{samples}"
+            );
+        }
+        let comparison = compare(&a, &a, &CompareOptions { samples: 2, seed: 1 }).unwrap();
+        let joints: Vec<usize> = comparison.joint_ratings.iter().map(|r| r.joint).collect();
+        assert_eq!(joints, [1, 2, 3, 4, 5, 6]);
     }
 
     #[test]
