@@ -217,6 +217,12 @@ pub struct DrawArgs {
     /// pass for this run's).
     #[arg(long, conflicts_with = "csv_every")]
     pub no_csv: bool,
+    /// Replay these joints instead of solving the motion: a CSV with `time_s` and one
+    /// `q<i>_rad` (or `q<i>_m`) column a joint, as `scriber export --to csv` or
+    /// `trajectory.csv` write it, or a robot's log; torques and the verdict follow it. Rows
+    /// at the scenario's sample times are used as they are, others interpolated linearly.
+    #[arg(long, value_name = "FILE.csv")]
+    pub joints: Option<PathBuf>,
 }
 
 #[derive(Debug, Args)]

@@ -14,7 +14,7 @@ use crate::output::run::DrawRun;
 use crate::output::{self, names, terminal, write_atomic, write_atomic_with};
 use anyhow::{Context, Result};
 use scriber::task::scenario::{Override, Scenario};
-use scriber::task::simulate::{simulate, Sample};
+use scriber::task::simulate::{replay, simulate, Sample};
 use scriber::task::summary::Summary;
 use std::io::Write;
 use std::ops::ControlFlow;
@@ -48,6 +48,8 @@ struct DrawConfig {
     strict: bool,
     /// Hide the progress bar.
     quiet: bool,
+    /// `--joints`: the joints of every sample to replay, sample after sample.
+    joints: Option<Vec<f64>>,
 }
 
 impl DrawConfig {
@@ -78,6 +80,14 @@ impl DrawConfig {
                 .notes
                 .push(format!("set from the command line: {}", set.join(", ")));
         }
+        let joints = match &args.joints {
+            Some(path) => {
+                let (joints, note) = crate::replay::read_joints(path, &scenario.task)?;
+                scenario.notes.push(note);
+                Some(joints)
+            }
+            None => None,
+        };
         let terminal = if args.json {
             Terminal::Json
         } else if args.quiet {
@@ -96,7 +106,16 @@ impl DrawConfig {
             terminal,
             strict: args.strict,
             quiet: args.quiet,
+            joints,
         })
+    }
+
+    /// The run: the scenario simulated, or the `--joints` replayed.
+    fn simulate(&self, sink: impl FnMut(&Sample) -> ControlFlow<()>) -> scriber::error::Result<Summary> {
+        match &self.joints {
+            Some(joints) => replay(&self.scenario.task, joints, sink),
+            None => simulate(&self.scenario.task, sink),
+        }
     }
 
     /// The files this run writes, as the closing line lists them.
@@ -149,7 +168,7 @@ pub fn run(args: &DrawArgs) -> Result<ExitCode> {
         recorder.add(sample);
     };
     let summary = match config.csv_every {
-        None => simulate(task, |sample| {
+        None => config.simulate(|sample| {
             observe(sample);
             ControlFlow::Continue(())
         })?,
@@ -227,7 +246,7 @@ fn simulate_to_csv(
         let mut row = csv::ByteRecord::new();
         let mut number = ryu::Buffer::new();
         let mut failure = None;
-        let result = simulate(task, |sample| {
+        let result = config.simulate(|sample| {
             if kept(sample.index) {
                 output::csv::row(sample, &mut row, &mut number);
                 if let Err(e) = writer.write_byte_record(&row) {

@@ -11,6 +11,7 @@ mod eval;
 mod export;
 mod output;
 mod place;
+mod replay;
 mod robot;
 mod sweep;
 

@@ -218,8 +218,40 @@ struct Bookkeeping {
 /// # Errors
 /// [`Error::Diverged`] if the joint state stops being finite (the solve broke down),
 /// naming the sample and time.
+pub fn simulate<F>(task: &Task, sink: F) -> Result<Summary>
+where
+    F: FnMut(&Sample) -> ControlFlow<()>,
+{
+    run(task, None, sink)
+}
+
+/// [`simulate`] along given joints instead of the rate solve's: `joints` holds one value a
+/// joint for every sample of the task's schedule, sample after sample (so
+/// `sample_count * dof` values). Everything else is as a simulated run's: the rates and
+/// accelerations from the samples' joints (the three-point formulas with full dynamics; the
+/// step's difference quotient quasi-statically), the torques, the tracking error to the
+/// ideal path at each sample's time and the verdict. A motion exported from a run and
+/// replayed gives that run's torques.
+///
+/// # Errors
+/// [`Error::Dimension`] when `joints` is not one value a joint a sample; as [`simulate`].
+pub fn replay<F>(task: &Task, joints: &[f64], sink: F) -> Result<Summary>
+where
+    F: FnMut(&Sample) -> ControlFlow<()>,
+{
+    let expected = task.schedule.sample_count() * task.model.dof();
+    if joints.len() != expected {
+        return Err(Error::Dimension {
+            what: "replayed joints (one a joint a sample)".into(),
+            expected,
+            found: joints.len(),
+        });
+    }
+    run(task, Some(joints), sink)
+}
+
 #[allow(clippy::needless_range_loop)] // joint-indexed numerics read best with indices
-pub fn simulate<F>(task: &Task, mut sink: F) -> Result<Summary>
+fn run<F>(task: &Task, prescribed: Option<&[f64]>, mut sink: F) -> Result<Summary>
 where
     F: FnMut(&Sample) -> ControlFlow<()>,
 {
@@ -242,7 +274,10 @@ where
     let mut slots = [Pending::new(model), Pending::new(model), Pending::new(model)];
     let mut summary = Summary::new(model);
     summary.duration = task.schedule.duration();
-    let mut q = task.start.clone();
+    let mut q = match prescribed {
+        Some(joints) => joints[..n].to_vec(),
+        None => task.start.clone(),
+    };
     let target_rotation = algorithm::forward_kinematics(model, &mut s.probe, &q).rotation;
     let strokes = task.path.stroke_numbers();
     let closed_strokes = task.path.closed_strokes();
@@ -362,8 +397,21 @@ where
                     (s.stage[0][i] + 2.0 * s.stage[1][i] + 2.0 * s.stage[2][i] + s.stage[3][i]) / 6.0;
             }
         }
-        for i in 0..n {
-            q[i] += dt * p.step_rate[i];
+        match prescribed {
+            // The next sample's joints are given: the step's rate is the one that reaches them.
+            Some(joints) if index < last_index => {
+                let next = &joints[(index + 1) * n..(index + 2) * n];
+                for i in 0..n {
+                    p.step_rate[i] = (next[i] - q[i]) / dt;
+                }
+                q.copy_from_slice(next);
+            }
+            Some(_) => {}
+            None => {
+                for i in 0..n {
+                    q[i] += dt * p.step_rate[i];
+                }
+            }
         }
         // Finish the samples whose neighbours are now known.
         let ready: &[(usize, Stencil)] = match index {
