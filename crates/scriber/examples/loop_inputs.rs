@@ -54,6 +54,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         simulate(task, |_| ControlFlow::Continue(()))?;
         best = best.min(started.elapsed().as_secs_f64());
     }
-    println!("scriber {} samples: {:.3} ms (best of 30, the whole run)", schedule.sample_count(), best * 1e3);
+    println!(
+        "scriber {} samples: {:.3} ms (best of 30, the whole run)",
+        schedule.sample_count(),
+        best * 1e3
+    );
     Ok(())
 }

@@ -163,26 +163,33 @@ fn classify(data: &Data) -> (Singularity, Vec<usize>) {
         .map(|i| (0..6).map(|r| j[(r, i)] * u[r]).sum::<f64>())
         .collect();
     let size2 = motion.iter().map(|x| x * x).sum::<f64>();
-    // The wrist: every joint after the three that place it (4-6 of six, 4-7 of seven).
+    // The wrist: the lost direction is mostly a rotation, or mostly the wrist joints'
+    // motion; but a lost translation along the line from the shoulder to the pen is the
+    // stretched or folded elbow even when the wrist joints make most of it (an arm whose
+    // fourth joint is parallel to the second and third, as a UR's).
     let wrist_share = if motion.len() >= 6 {
         motion[3..].iter().map(|x| x * x).sum::<f64>() / size2
     } else {
         0.0
     };
-    let kind = if wrist_share > 0.5 {
+    let angular_share = u.fixed_rows::<3>(3).norm_squared();
+    let shoulder = data
+        .base_from_joint
+        .get(1)
+        .or(data.base_from_joint.first())
+        .map(|t| t.translation)
+        .unwrap_or_default();
+    let radial = (data.base_from_tcp.translation - shoulder).try_normalize(1e-12);
+    let along_arm = match (radial, linear.try_normalize(1e-12)) {
+        (Some(r), Some(l)) => l.dot(&r).abs() > 0.7,
+        _ => false,
+    };
+    let kind = if angular_share > 0.5 || (wrist_share > 0.5 && !along_arm) {
         Singularity::Wrist
+    } else if along_arm {
+        Singularity::Elbow
     } else {
-        let shoulder = data
-            .base_from_joint
-            .get(1)
-            .or(data.base_from_joint.first())
-            .map(|t| t.translation)
-            .unwrap_or_default();
-        let radial = (data.base_from_tcp.translation - shoulder).try_normalize(1e-12);
-        match (radial, linear.try_normalize(1e-12)) {
-            (Some(r), Some(l)) if l.dot(&r).abs() > 0.7 => Singularity::Elbow,
-            _ => Singularity::Shoulder,
-        }
+        Singularity::Shoulder
     };
     let size = size2.sqrt();
     let joints = motion
@@ -443,6 +450,39 @@ impl Channel {
 mod tests {
     use super::*;
     use crate::task::scenario::Scenario;
+
+    /// The least singular direction's kind at the three singularities of a UR5e: the wrist
+    /// (joints 4 and 6 aligned, `q5 = 0`: mostly a rotation is lost), the elbow stretched
+    /// (`q3 = 0`) and folded (`q3 = pi`: a translation along the line from the shoulder to
+    /// the pen is lost) and the shoulder (the wrist over the base axis, found by a search of
+    /// `q2`, `q3`: a translation across that line). Each pose is singular (the least singular
+    /// value below 1e-5).
+    #[test]
+    fn singularities_of_a_ur5e_are_told_apart() {
+        let model = crate::catalog::load("ur5e").unwrap();
+        let mut data = Data::new(&model);
+        let pi = std::f64::consts::PI;
+        for (q, kind) in [
+            ([0.0, -0.5, 1.0, -1.0, 0.0, 0.3], Singularity::Wrist),
+            ([0.0, -0.5, 0.0, -1.0, 1.2, 0.3], Singularity::Elbow),
+            ([0.0, -0.5, pi, -1.0, 1.2, 0.3], Singularity::Elbow),
+            (
+                [0.0, -0.19634954084936207, 2.709623663721197, -1.0, 1.2, 0.3],
+                Singularity::Shoulder,
+            ),
+        ] {
+            crate::algorithm::jacobian(&model, &mut data, &q);
+            let j = &data.jacobian;
+            let gram = nalgebra::Matrix6::from_iterator((j * j.transpose()).iter().copied());
+            let sigma = nalgebra::SymmetricEigen::new(gram)
+                .eigenvalues
+                .min()
+                .max(0.0)
+                .sqrt();
+            assert!(sigma < 1e-5, "{q:?}: sigma {sigma}");
+            assert_eq!(classify(&data).0, kind, "{q:?}");
+        }
+    }
 
     /// Values beyond the histogram's range land in its end bins: zero, NaN and 1e-15 in the
     /// first (the median of those is 0), 1e9 and infinity in the last, whose centre is the
