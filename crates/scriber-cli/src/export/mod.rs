@@ -26,8 +26,7 @@ use resample::{resample, State};
 use scriber::algorithm;
 use scriber::catalog;
 use scriber::model::{Data, Model};
-use scriber::spatial::rotation::orientation_error;
-use scriber::task::ik::SolveScratch;
+use scriber::task::ik::{settle_onto, SolveScratch};
 use scriber::task::scenario::{Override, Scenario};
 use scriber::task::simulate::{simulate, Task};
 use std::ops::ControlFlow;
@@ -269,20 +268,18 @@ fn lifted(task: &Task, q: &[f64], height: f64) -> Result<Vec<f64>> {
     let start = *algorithm::forward_kinematics(model, &mut data, q);
     let target = start.translation + task.wall.normal * height;
     let mut q = q.to_vec();
-    let mut step = vec![0.0; q.len()];
-    for _ in 0..50 {
-        algorithm::jacobian(model, &mut data, &q);
-        let tcp = &data.base_from_tcp;
-        let dp = target - tcp.translation;
-        let dw = orientation_error(&tcp.rotation, &start.rotation);
-        if dp.norm() < 1e-10 && dw.norm() < 1e-10 {
-            return Ok(q);
-        }
-        let error = nalgebra::Vector6::new(dp.x, dp.y, dp.z, dw.x, dw.y, dw.z);
-        task.solve.solve(&data.jacobian, &error, &mut step, &mut scratch);
-        for (qj, dj) in q.iter_mut().zip(&step) {
-            *qj += dj;
-        }
+    if settle_onto(
+        model,
+        &task.solve,
+        &mut q,
+        &target,
+        &start.rotation,
+        50,
+        1e-10,
+        &mut data,
+        &mut scratch,
+    ) {
+        return Ok(q);
     }
     bail!(
         "cannot find the joints {height} m above the wall from the drawing's end: the arm cannot lift the pen there"

@@ -43,12 +43,10 @@ use crate::error::{Error, Result};
 use crate::limits::show;
 use crate::math::Wrench;
 use crate::model::{Data, Model};
-use crate::spatial::rotation::orientation_error;
-use crate::task::ik::SolveScratch;
+use crate::task::ik::{settle_onto, SolveScratch};
 use crate::task::simulate::stencil::three_point_weights;
 use crate::task::simulate::{simulate, Dynamics, Task};
 use crate::task::timing::{passes_through, Schedule, SegmentTiming};
-use nalgebra::Vector6;
 use std::collections::BTreeMap;
 use std::ops::ControlFlow;
 
@@ -251,13 +249,7 @@ pub fn first_pass(task: &Task, settings: &FastestSettings) -> Result<Vec<PiecePr
                     p.rows
                         .iter()
                         .filter(|r| matches!(r.limit, Limit::Torque(_)))
-                        .map(|r| topp::Linear {
-                            a: r.a,
-                            b: r.b,
-                            c: r.c,
-                            lower: r.lower,
-                            upper: r.upper,
-                        })
+                        .map(Row::linear)
                         .collect()
                 })
                 .collect(),
@@ -286,6 +278,17 @@ struct Row {
 }
 
 impl Row {
+    /// The row as the solver takes it.
+    fn linear(&self) -> topp::Linear {
+        topp::Linear {
+            a: self.a,
+            b: self.b,
+            c: self.c,
+            lower: self.lower,
+            upper: self.upper,
+        }
+    }
+
     /// The row of `|a u + b x + c| <= bound` with the part that depends on the motion,
     /// `a u + b x`, kept within `factor` of its room beside `c`.
     fn new(limit: Limit, a: f64, b: f64, c: f64, bound: f64, factor: f64) -> Row {
@@ -597,25 +600,24 @@ fn reference_pieces(task: &Task) -> Result<Vec<Piece>> {
     let mut data = Data::new(&task.model);
     let mut scratch = SolveScratch::new(n);
     let target_rotation = algorithm::forward_kinematics(&task.model, &mut data, &task.start).rotation;
-    let mut step = vec![0.0; n];
     for (i, point) in kept.iter().enumerate() {
         let at = segments[point.segment].at(point.local_s);
         let target = task.wall.to_base(at.position) + task.wall.normal * at.height;
         let q = &mut q_at[i * n..(i + 1) * n];
-        for _ in 0..NEWTON_STEPS {
-            algorithm::jacobian(&task.model, &mut data, q);
-            let tcp = &data.base_from_tcp;
-            let dp = target - tcp.translation;
-            let dw = orientation_error(&tcp.rotation, &target_rotation);
-            if dp.norm() < 1e-13 && dw.norm() < 1e-13 {
-                break;
-            }
-            let error = Vector6::new(dp.x, dp.y, dp.z, dw.x, dw.y, dw.z);
-            task.solve.solve(&data.jacobian, &error, &mut step, &mut scratch);
-            for (qj, dj) in q.iter_mut().zip(&step) {
-                *qj += dj;
-            }
-        }
+        // From the reference's tenths of a millimetre Newton converges to round-off in two
+        // or three steps; a point it cannot settle keeps the steps it took (the checks
+        // judge the run either way).
+        settle_onto(
+            &task.model,
+            &task.solve,
+            q,
+            &target,
+            &target_rotation,
+            NEWTON_STEPS,
+            1e-13,
+            &mut data,
+            &mut scratch,
+        );
     }
     // Each piece: its first point is the end of the segment before it (or the start).
     let mut pieces = Vec::with_capacity(bounds.len() - 1);
@@ -782,18 +784,7 @@ fn solve_piece(
     let constraints: Vec<Vec<topp::Linear>> = piece
         .grid
         .iter()
-        .map(|p| {
-            p.rows
-                .iter()
-                .map(|r| topp::Linear {
-                    a: r.a,
-                    b: r.b,
-                    c: r.c,
-                    lower: r.lower,
-                    upper: r.upper,
-                })
-                .collect()
-        })
+        .map(|p| p.rows.iter().map(Row::linear).collect())
         .collect();
     let x_max: Vec<f64> = piece
         .grid

@@ -10,7 +10,7 @@
 
 use crate::algorithm;
 use crate::error::{Error, Result};
-use crate::math::{Jacobian, Vec3};
+use crate::math::{Jacobian, Mat3, Vec3};
 use crate::model::{Data, Model};
 pub use crate::spatial::rotation::orientation_error;
 use crate::task::redundancy::NullSpace;
@@ -32,6 +32,43 @@ pub struct IkTarget {
     /// Desired direction of the TCP z axis (the pen's axis) in the base frame; rotation
     /// about it is free.
     pub tool_axis: Vec3,
+}
+
+/// Newton steps of `solve` from `q` (changed in place) until the TCP is at `position` with
+/// the orientation `rotation` (base frame), within `tolerance` (m, and rad of the
+/// orientation error), at most `steps` of them; whether it got there. `data` and `scratch`
+/// are the model's scratch.
+#[allow(clippy::too_many_arguments)] // the target, the solve and the scratch, each needed
+pub fn settle_onto(
+    model: &Model,
+    solve: &DampedSolve,
+    q: &mut [f64],
+    position: &Vec3,
+    rotation: &Mat3,
+    steps: usize,
+    tolerance: f64,
+    data: &mut Data,
+    scratch: &mut SolveScratch,
+) -> bool {
+    let mut step = vec![0.0; q.len()];
+    for taken in 0..=steps {
+        algorithm::jacobian(model, data, q);
+        let tcp = &data.base_from_tcp;
+        let dp = position - tcp.translation;
+        let dw = orientation_error(&tcp.rotation, rotation);
+        if dp.norm() < tolerance && dw.norm() < tolerance {
+            return true;
+        }
+        if taken == steps {
+            break;
+        }
+        let error = Vector6::new(dp.x, dp.y, dp.z, dw.x, dw.y, dw.z);
+        solve.solve(&data.jacobian, &error, &mut step, scratch);
+        for (qj, dj) in q.iter_mut().zip(&step) {
+            *qj += dj;
+        }
+    }
+    false
 }
 
 /// Damped least-squares (Levenberg-Marquardt style) inverse kinematics for a TCP position
