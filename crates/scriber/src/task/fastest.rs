@@ -10,7 +10,8 @@
 //!    three-point formulas the simulation uses for time. With `u = s''` and `x = s'^2`:
 //!    - joint speed `|q'_j| sqrt(x) <= v_j`, a bound on `x`;
 //!    - joint acceleration `|q'_j u + q''_j x| <= a_j`;
-//!    - with `dynamics = "full"`, the rated torque `|a_j u + b_j x + c_j| <= tau_j` where
+//!    - with full dynamics (a scenario asking for the fastest timing runs with it), the
+//!      rated torque `|a_j u + b_j x + c_j| <= tau_j` where
 //!      `a = M q'` and `b = M q'' + C(q, q') q'` (both from RNEA: `rnea(q, 0, q') - g` and
 //!      `rnea(q, q', q'') - g`) and `c = g(q) - J^T F`, the wall's wrench `F` (the press and
 //!      its friction against the direction of travel) while the pen is down; quasi-static,

@@ -340,20 +340,17 @@ fn build(file: ScenarioFile, base: &FsPath, default_name: &str) -> Result<Scenar
         fastest: None,
     };
     if let Some(settings) = fastest_settings {
-        let found = fastest(&scenario.task, &settings)?;
-        let model = &scenario.task.model;
-        let accelerations = model.joints().iter().any(|j| j.max_acceleration.is_some());
-        if scenario.task.dynamics == Dynamics::QuasiStatic
-            && !accelerations
-            && settings.max_pen_acceleration.is_none()
-        {
+        // A fast motion's torques are mostly inertia: the fastest timing is found and
+        // checked with full dynamics whatever the file says.
+        if scenario.task.dynamics == Dynamics::QuasiStatic {
+            scenario.task.dynamics = Dynamics::Full;
             scenario.notes.push(
-                "timing.fastest: with quasi-static torques and no joint acceleration limits only joint \
-                 speeds limit the timing, and the pen changes speed within a grid step; give \
-                 dynamics = \"full\", [limits] max_acceleration or timing.max_pen_acceleration"
+                "timing.fastest: torques with full dynamics (the file's quasi-static model leaves out the \
+                 inertia that limits a fast motion)"
                     .into(),
             );
         }
+        let found = fastest(&scenario.task, &settings)?;
         scenario.task.schedule = found.schedule.clone();
         scenario.fastest = Some(found);
     }
