@@ -230,3 +230,26 @@ fn a_pen_acceleration_cap_holds_and_binds() {
         fastest.binding_time
     );
 }
+
+/// A scenario that asks for quasi-static torques gets the fastest timing with full dynamics
+/// (inertia is what limits a fast motion), and a note saying so.
+#[test]
+fn the_fastest_timing_uses_full_dynamics() {
+    let scenario = board(&["dynamics=quasi-static"]).unwrap();
+    assert_eq!(scenario.task.dynamics, scriber::task::simulate::Dynamics::Full);
+    assert!(
+        scenario
+            .notes
+            .iter()
+            .any(|n| n.contains("timing.fastest: torques with full dynamics")),
+        "{:?}",
+        scenario.notes
+    );
+    assert_eq!(
+        board(&["dynamics=quasi-static", "timing.fastest=false"])
+            .unwrap()
+            .task
+            .dynamics,
+        scriber::task::simulate::Dynamics::QuasiStatic
+    );
+}
