@@ -14,7 +14,7 @@
 #   urdf:       model/urdf.rs             lib + it, filter "urdf"         83  23
 #   compare:    algorithm/compare/mod.rs  lib, filter "compare"           43  (~10, estimated)
 #   order:      task/drawing/order.rs     lib + it, filter "order"       315  (~75, estimated)
-#   set:        scriber-cli output/set.rs bin + it, filter "set"          53  (~15, estimated)
+#   set:        scriber-cli output/set.rs bin + it, "set|faults"          54  15
 #   clearance:  task/wall/clearance.rs    lib + it, "clearance|wall"      20  (~5, estimated)
 #   redundancy: task/redundancy.rs        lib + it, filter "redundancy"   88  18
 #   svg:        task/drawing/svg.rs       lib + it, filter "svg"          98  33
@@ -65,7 +65,7 @@ declare -A targets=(
 )
 declare -A filters=(
     [summary]="outcome" [verdict]="outcome" [urdf]="urdf" [compare]="compare"
-    [order]="order" [set]="set" [clearance]="clearance wall" [redundancy]="redundancy"
+    [order]="order" [set]="set faults" [clearance]="clearance wall" [redundancy]="redundancy"
     [svg]="svg" [spike]="spike"
 )
 modules=("$@")
