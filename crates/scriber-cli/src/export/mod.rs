@@ -81,7 +81,18 @@ pub fn run(args: &ExportArgs) -> Result<ExitCode> {
         _ => None,
     };
     let states = match rate {
-        Some(rate) => resample(&samples, rate),
+        Some(rate) => {
+            let count = run.summary.duration * rate;
+            if count > scriber::limits::MAX_TOTAL_SAMPLES as f64 {
+                bail!(
+                    "--rate: {rate} Hz over the run's {:.3} s would be {count:.0} states, more than the limit of {}: \
+                     give a lower rate",
+                    run.summary.duration,
+                    scriber::limits::MAX_TOTAL_SAMPLES
+                );
+            }
+            resample(&samples, rate)
+        }
         None => samples,
     };
     let comments = comments(&run, rate);

@@ -456,7 +456,8 @@ impl GridClock {
     /// sides).
     fn locate(&self, time: f64) -> impl Iterator<Item = (usize, usize)> + '_ {
         let k = self.points.partition_point(|&(t, _, _)| t <= time).max(1) - 1;
-        self.points[k.saturating_sub(1)..=k.min(self.points.len() - 1)]
+        let end = (k + 1).min(self.points.len());
+        self.points[k.saturating_sub(1).min(end)..end]
             .iter()
             .map(|&(_, p, i)| (p, i))
     }
