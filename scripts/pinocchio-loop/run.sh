@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The founding report's loop against a Pinocchio C++ loop of the same kernels, built and
-# timed in the same run (issue: the loop at most 0.2x Pinocchio's).
+# timed in the same run (scriber's goal: its loop at most 0.2x Pinocchio's).
 #
 #   bash scripts/pinocchio-loop/run.sh          # VENV (default /tmp/scriber-pinocchio-venv)
 #
