@@ -179,8 +179,6 @@ pub struct Fastest {
     /// How long no limit binds, s (speeding up or slowing down between limits).
     pub unbound_time: f64,
     knots: Vec<Option<(Vec<f64>, Vec<f64>)>>,
-    steps: Vec<usize>,
-    reference: Schedule,
 }
 
 impl Fastest {
@@ -195,7 +193,10 @@ impl Fastest {
     /// # Errors
     /// As [`SegmentTiming::tabulated`], for a factor that is not positive and finite.
     pub fn scaled(&self, factor: f64) -> Result<Schedule> {
-        build_schedule(&self.reference, &self.knots, &self.steps, factor)
+        // Segments of no length keep their law, which the schedule carries.
+        build_schedule(&self.schedule, &self.knots, factor, |k, _| {
+            self.schedule.segments[k].steps
+        })
     }
 }
 
@@ -354,23 +355,11 @@ pub fn fastest(task: &Task, settings: &FastestSettings) -> Result<Fastest> {
     let mut pieces = reference_pieces(task)?;
     // Each segment keeps at least the reference's samples: as many a metre, so the rate
     // solve's step error stays what it was (the speed-up shortens the steps alike).
-    let steps_of = |knots: &[Option<(Vec<f64>, Vec<f64>)>]| -> Vec<usize> {
-        knots
-            .iter()
-            .enumerate()
-            .map(|(k, knot)| {
-                let own = reference.segments[k].steps;
-                match (settings.rate, knot) {
-                    (Some(rate), Some((s, v))) => {
-                        let duration: f64 = (0..s.len() - 1)
-                            .map(|i| 2.0 * (s[i + 1] - s[i]) / (v[i] + v[i + 1]))
-                            .sum();
-                        own.max((duration * rate).ceil() as usize)
-                    }
-                    _ => own,
-                }
-            })
-            .collect()
+    let steps_of = |k: usize, duration: f64| {
+        let own = reference.segments[k].steps;
+        settings
+            .rate
+            .map_or(own, |rate| own.max((duration * rate).ceil() as usize))
     };
     let mut passes = 0;
     loop {
@@ -382,8 +371,7 @@ pub fn fastest(task: &Task, settings: &FastestSettings) -> Result<Fastest> {
             piece_knots(piece, &profile, &mut knots);
             profiles.push(profile);
         }
-        let steps = steps_of(&knots);
-        let schedule = build_schedule(reference, &knots, &steps, 1.0)?;
+        let schedule = build_schedule(reference, &knots, 1.0, steps_of)?;
         let mut run = task.clone();
         run.schedule = schedule;
         let solved: Vec<usize> = (0..pieces.len()).filter(|&p| pieces[p].length > 0.0).collect();
@@ -419,8 +407,6 @@ pub fn fastest(task: &Task, settings: &FastestSettings) -> Result<Fastest> {
                 binding_time,
                 unbound_time,
                 knots,
-                steps,
-                reference: reference.clone(),
             });
         }
         // A sample over a limit lies between two grid points: the limit is tightened there
@@ -861,25 +847,29 @@ fn piece_knots(piece: &Piece, profile: &topp::Profile, knots: &mut [Option<(Vec<
     }
 }
 
-/// The schedule of the knots, each speed times `factor`; segments with no knots (of no
-/// length) keep the reference's law.
+/// The schedule of the knots, each speed times `factor`, segment `k` of duration `d` in
+/// `steps(k, d)` steps; segments with no knots (of no length) keep their law in `reference`.
 fn build_schedule(
     reference: &Schedule,
     knots: &[Option<(Vec<f64>, Vec<f64>)>],
-    steps: &[usize],
     factor: f64,
+    steps: impl Fn(usize, f64) -> usize,
 ) -> Result<Schedule> {
     let mut segments = Vec::with_capacity(knots.len());
     let mut start = 0.0;
     for (k, knot) in knots.iter().enumerate() {
         let timing = match knot {
-            Some((s, v)) => SegmentTiming::tabulated(
-                start,
-                reference.segments[k].length,
-                steps[k],
-                s.clone(),
-                v.iter().map(|v| v * factor).collect(),
-            )?,
+            Some((s, v)) => {
+                let mut timing = SegmentTiming::tabulated(
+                    start,
+                    reference.segments[k].length,
+                    1,
+                    s.clone(),
+                    v.iter().map(|v| v * factor).collect(),
+                )?;
+                timing.steps = steps(k, timing.duration);
+                timing
+            }
             None => {
                 let mut same = reference.segments[k].clone();
                 same.start_time = start;
